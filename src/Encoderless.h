@@ -1,0 +1,39 @@
+// Encoderless: the one header a sketch includes. It pulls in every component of the library and,
+// on an Arduino build, the adapters that bind them to Wire, Servo, analogRead, EEPROM and micros().
+// Components are plain C++ and can also be included one by one (encoderless/<dir>/<file>.h).
+#ifndef ENCODERLESS_H
+#define ENCODERLESS_H
+
+// Library version; kept equal to library.properties and library.json by extras/tools/check-library.
+#define ENCODERLESS_VERSION_MAJOR 0
+#define ENCODERLESS_VERSION_MINOR 1
+#define ENCODERLESS_VERSION_PATCH 0
+#define ENCODERLESS_VERSION_STRING "0.1.0"
+/// One number for preprocessor comparisons: 10000 * major + 100 * minor + patch.
+#define ENCODERLESS_VERSION \
+  (ENCODERLESS_VERSION_MAJOR * 10000L + ENCODERLESS_VERSION_MINOR * 100L + ENCODERLESS_VERSION_PATCH)
+
+// Components: one line each, in dependency order.
+#include "encoderless/core/core.h"
+
+// Arduino adapters, only on an Arduino build (the host tests and the simulator use fakes or models
+// instead). The __has_include guard keeps the tree building before the adapters exist; avr-gcc 5.4
+// supports it.
+#if defined(ARDUINO)
+#if defined(__has_include)
+#if __has_include("encoderless/arduino/arduino.h")
+#include "encoderless/arduino/arduino.h"
+#endif
+#else
+#include "encoderless/arduino/arduino.h"
+#endif
+#endif
+
+namespace encoderless {
+
+/// The library version as text, e.g. "0.1.0" (in flash on AVR; prints with Serial.print).
+inline FlashStr versionString() { return ENCODERLESS_FSTR(ENCODERLESS_VERSION_STRING); }
+
+}  // namespace encoderless
+
+#endif  // ENCODERLESS_H
