@@ -1,0 +1,229 @@
+// Everything self-calibration learns about one robot, as one plain struct that is held in RAM once
+// and stored byte for byte by CalibrationStore. The field order (floats, then 16-bit, then 8-bit
+// fields, padded by hand to a multiple of 4) gives the same 176-byte layout on AVR and on the host,
+// so an EEPROM image written by the simulator reads the same on the robot. Changing the layout
+// means bumping kCalibrationFormatVersion (the store then reports the old record as OldVersion).
+#ifndef ENCODERLESS_CALIB_CALIBRATION_RECORD_H
+#define ENCODERLESS_CALIB_CALIBRATION_RECORD_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "../core/flash_string.h"
+#include "../core/numeric.h"
+
+namespace encoderless {
+
+/// Format of CalibrationRecord; the store refuses other versions. Bump on any layout change.
+constexpr uint8_t kCalibrationFormatVersion = 1;
+/// Library version written into each record, major*10000 + minor*100 + patch (0.1.0).
+constexpr uint16_t kCalibrationLibraryVersion = 100;
+
+/// Motor index into CalibrationRecord::servo.
+constexpr uint8_t kLeftMotor = 0;
+constexpr uint8_t kRightMotor = 1;
+/// Wheel direction index: the pulse side that rolls this wheel forward (robot moves forward) or back.
+constexpr uint8_t kForward = 0;
+constexpr uint8_t kBackward = 1;
+/// Linear speed points kept per direction.
+constexpr uint8_t kSpeedPointsMax = 4;
+
+/// Which tuning rule turned Ku, Tu into the stored PID gains (CalibrationRecord::pidRule).
+constexpr uint8_t kTuningRuleNone = 0;              ///< gains set by hand / defaults
+constexpr uint8_t kTuningRuleZieglerNichols = 1;    ///< classic PID: 0.6 Ku, Ti = Tu/2, Td = Tu/8
+constexpr uint8_t kTuningRuleThesisZn = 2;          ///< the thesis's ZN row: Ku/1.7, Tu/2, Tu/8
+constexpr uint8_t kTuningRuleTyreusLuyben = 3;      ///< Ku/2.2, Ti = 2.2 Tu, Td = Tu/6.3 (thesis)
+constexpr uint8_t kTuningRuleTyreusLuybenPi = 4;    ///< Ku/3.2, Ti = 2.2 Tu
+constexpr uint8_t kTuningRulePessen = 5;            ///< Pessen integral rule
+constexpr uint8_t kTuningRuleSomeOvershoot = 6;
+constexpr uint8_t kTuningRuleNoOvershoot = 7;
+
+/// Bits of CalibrationRecord::stepsDone: which calibration steps produced the stored values.
+constexpr uint8_t kStepGyro = 0x01;         ///< A: gyro bias at rest
+constexpr uint8_t kStepDeadZone = 0x02;     ///< B: dead-zone edges
+constexpr uint8_t kStepTop = 0x04;          ///< C: top of the linear region
+constexpr uint8_t kStepPidTune = 0x08;      ///< D: yaw PID auto-tune
+constexpr uint8_t kStepLinearSpeed = 0x10;  ///< E: linear speed model from the IR ranger
+constexpr uint8_t kStepIrFit = 0x20;        ///< IR K, C measured (not the thesis defaults)
+constexpr uint8_t kStepRelayTuner = 0x40;   ///< D used the relay tuner (else the thesis's Kp/1.5 search)
+constexpr uint8_t kStepThesisMode = 0x80;   ///< calibrated in thesis-faithful mode
+constexpr uint8_t kStepsAll = 0x1F;         ///< A..E all ran
+
+/// One motor driven to one wheel direction: the servo map's line from the dead-zone edge to the
+/// top of the linear region. Rates are robot yaw rates (CCW positive) while only this wheel turns.
+struct ServoSideCalib {
+  float deadZoneRateRadS;    ///< yaw rate at deadZonePulseUs, rad/s, signed (≈ ±0.05–0.15)
+  float topRateRadS;         ///< yaw rate at topPulseUs, rad/s, signed (≈ ±1.15)
+  uint16_t stopPulseUs;      ///< pulse that stops this wheel (inside the dead band), µs
+  uint16_t deadZonePulseUs;  ///< first pulse past the dead band that turns the wheel, µs
+  uint16_t topPulseUs;       ///< last pulse of the linear region (saturation beyond), µs
+  int8_t yawSign;            ///< learned sign of the yaw rate this side gives: +1, -1 (0 = unknown)
+  uint8_t reserved;          ///< 0; keeps the layout identical on AVR and host
+};
+
+/// One point of the linear speed model: wheel command (rad/s of yaw per wheel, as in the thesis)
+/// against real speed. Both are magnitudes; the direction is the array index.
+struct SpeedPoint {
+  float commandRadS;  ///< per-wheel rate command magnitude, rad/s (> 0)
+  float speedCmS;     ///< measured robot speed magnitude, cm/s (> 0)
+};
+
+struct CalibrationRecord {
+  float gyroBiasDps;              ///< z-rate bias at rest, subtracted from readings, °/s
+  float gyroScale;                ///< z-rate scale-factor correction, multiplies readings (1.0 = none)
+  ServoSideCalib servo[2][2];     ///< [kLeftMotor|kRightMotor][kForward|kBackward]
+  float pidKp;                    ///< yaw PID proportional gain, (rate)/(angle) = 1/s
+  float pidKi;                    ///< integral gain, (rate)/(angle·s) = 1/s²
+  float pidKd;                    ///< derivative gain, (rate)/(angle/s), dimensionless
+  float pidKu;                    ///< ultimate gain found by the tuner, 1/s
+  float pidTuS;                   ///< ultimate period found by the tuner, s
+  SpeedPoint speed[2][kSpeedPointsMax];  ///< [kForward|kBackward][i], command ascending
+  float irKVoltCm;                ///< Sharp model v = K/d + C: K, V·cm
+  float irCVolt;                  ///< Sharp model: C, V
+  float calibrationDurationS;     ///< how long the self-calibration took, s
+  uint16_t libraryVersion;        ///< kCalibrationLibraryVersion of the writer
+  uint8_t speedPointCount[2];     ///< points used in speed[dir], 0..kSpeedPointsMax
+  uint8_t pidRule;                ///< kTuningRule* that gave pidKp/Ki/Kd from Ku, Tu
+  uint8_t stepsDone;              ///< kStep* bits
+  uint8_t reserved[2];            ///< 0; pads to a multiple of 4 (same size on AVR and host)
+
+  /// The thesis's typical values (GNBot, SM-S4303R servos, lab table): a robot can move with them
+  /// before it has been calibrated. stepsDone = 0 says none of it was measured on this robot.
+  static CalibrationRecord defaults();
+
+  /// Ranges sanity check of every field (finite floats, pulses 500–2500 µs, consistent servo sides,
+  /// positive gains, ascending speed points). False if anything is out of range; see problem().
+  bool isPlausible() const { return problem() == nullptr; }
+
+  /// Name of the first implausible field, or nullptr when the record is plausible.
+  FlashStr problem() const;
+};
+
+/// Bytes of the record; fixed so the stored layout does not depend on the compiler.
+constexpr size_t kCalibrationRecordSize = 176;
+static_assert(sizeof(ServoSideCalib) == 16, "ServoSideCalib layout must not depend on the target");
+static_assert(sizeof(CalibrationRecord) == kCalibrationRecordSize,
+              "CalibrationRecord layout must not depend on the target");
+
+namespace detail {
+
+inline bool finiteIn(float v, float lo, float hi) { return isFiniteF(v) && v >= lo && v <= hi; }
+
+inline bool pulseOk(uint16_t p) { return p >= 500 && p <= 2500; }
+
+/// -1, 0, +1 for the side of pulse p relative to stop.
+inline int8_t pulseSide(uint16_t p, uint16_t stop) { return p > stop ? 1 : (p < stop ? -1 : 0); }
+
+inline ServoSideCalib makeSide(uint16_t stopUs, uint16_t deadUs, float deadRate, uint16_t topUs,
+                               float topRate) {
+  ServoSideCalib s;
+  s.deadZoneRateRadS = deadRate;
+  s.topRateRadS = topRate;
+  s.stopPulseUs = stopUs;
+  s.deadZonePulseUs = deadUs;
+  s.topPulseUs = topUs;
+  s.yawSign = static_cast<int8_t>(signOf(topRate));
+  s.reserved = 0;
+  return s;
+}
+
+inline bool sideOk(const ServoSideCalib& s) {
+  if (!pulseOk(s.stopPulseUs) || !pulseOk(s.deadZonePulseUs) || !pulseOk(s.topPulseUs)) return false;
+  if (!finiteIn(s.deadZoneRateRadS, -20.0f, 20.0f) || !finiteIn(s.topRateRadS, -20.0f, 20.0f)) return false;
+  if (s.yawSign < -1 || s.yawSign > 1 || s.reserved != 0) return false;
+  const int8_t topSide = pulseSide(s.topPulseUs, s.stopPulseUs);
+  const int8_t deadSide = pulseSide(s.deadZonePulseUs, s.stopPulseUs);
+  // The top lies beyond the dead-zone edge, on the same side of the stop pulse.
+  if (topSide == 0 || (deadSide != 0 && deadSide != topSide)) return false;
+  if (absOf(int32_t(s.topPulseUs) - int32_t(s.stopPulseUs)) <=
+      absOf(int32_t(s.deadZonePulseUs) - int32_t(s.stopPulseUs)))
+    return false;
+  // Rate grows from the edge to the top and keeps its sign.
+  if (absOf(s.topRateRadS) <= absOf(s.deadZoneRateRadS)) return false;
+  if (s.deadZoneRateRadS != 0.0f && signOf(s.deadZoneRateRadS) != signOf(s.topRateRadS)) return false;
+  if (s.yawSign != 0 && s.yawSign != signOf(s.topRateRadS)) return false;
+  return true;
+}
+
+}  // namespace detail
+
+inline CalibrationRecord CalibrationRecord::defaults() {
+  CalibrationRecord r;
+  r.gyroBiasDps = 0.0f;
+  r.gyroScale = 1.0f;
+  // Thesis sweep (motor_sweep_same_wheels): dead band 1435–1507 µs, centre ≈ 1471 µs, ±1.15 rad/s at
+  // 1300 / 1650 µs, the same for both servos; short pulses turn the robot clockwise with either
+  // wheel (thesis yaw is clockwise-positive, here CCW), so short pulses roll the left wheel forward
+  // and the right wheel backward.
+  r.servo[kLeftMotor][kForward] = detail::makeSide(1471, 1435, -0.05f, 1300, -1.15f);
+  r.servo[kLeftMotor][kBackward] = detail::makeSide(1471, 1507, 0.05f, 1650, 1.15f);
+  r.servo[kRightMotor][kForward] = detail::makeSide(1471, 1507, 0.05f, 1650, 1.15f);
+  r.servo[kRightMotor][kBackward] = detail::makeSide(1471, 1435, -0.05f, 1300, -1.15f);
+  // Thesis auto-tune log (pid_autotune_trace_1): Ku = 12.3, Tu = 0.31 s, Tyreus–Luyben:
+  // Kp = Ku/2.2, Ki = Kp/(2.2 Tu), Kd = Kp·Tu/6.3.
+  r.pidKu = 12.3f;
+  r.pidTuS = 0.31f;
+  r.pidKp = r.pidKu / 2.2f;
+  r.pidKi = r.pidKp / (2.2f * r.pidTuS);
+  r.pidKd = r.pidKp * r.pidTuS / 6.3f;
+  r.pidRule = kTuningRuleTyreusLuyben;
+  // Thesis lab-table speed log (linear_speed_1), forward and backward.
+  const float cmd[kSpeedPointsMax] = {0.1f, 0.4f, 0.7f, 1.0f};
+  const float fw[kSpeedPointsMax] = {0.87f, 3.66f, 6.17f, 9.28f};
+  const float bw[kSpeedPointsMax] = {1.26f, 4.11f, 6.52f, 9.06f};
+  for (uint8_t i = 0; i < kSpeedPointsMax; ++i) {
+    r.speed[kForward][i].commandRadS = cmd[i];
+    r.speed[kForward][i].speedCmS = fw[i];
+    r.speed[kBackward][i].commandRadS = cmd[i];
+    r.speed[kBackward][i].speedCmS = bw[i];
+  }
+  r.speedPointCount[kForward] = kSpeedPointsMax;
+  r.speedPointCount[kBackward] = kSpeedPointsMax;
+  r.irKVoltCm = 21.6f;
+  r.irCVolt = 0.16f;
+  r.calibrationDurationS = 0.0f;
+  r.libraryVersion = kCalibrationLibraryVersion;
+  r.stepsDone = 0;
+  r.reserved[0] = 0;
+  r.reserved[1] = 0;
+  return r;
+}
+
+inline FlashStr CalibrationRecord::problem() const {
+  if (!detail::finiteIn(gyroBiasDps, -50.0f, 50.0f)) return ENCODERLESS_FSTR("gyroBiasDps");
+  if (!detail::finiteIn(gyroScale, 0.5f, 1.5f)) return ENCODERLESS_FSTR("gyroScale");
+  for (uint8_t m = 0; m < 2; ++m) {
+    const ServoSideCalib& f = servo[m][kForward];
+    const ServoSideCalib& b = servo[m][kBackward];
+    if (!detail::sideOk(f) || !detail::sideOk(b)) return ENCODERLESS_FSTR("servo side");
+    // Forward and backward of one motor lie on opposite pulse sides and turn the robot opposite ways.
+    if (detail::pulseSide(f.topPulseUs, f.stopPulseUs) == detail::pulseSide(b.topPulseUs, b.stopPulseUs))
+      return ENCODERLESS_FSTR("servo directions on one pulse side");
+    if (signOf(f.topRateRadS) == signOf(b.topRateRadS)) return ENCODERLESS_FSTR("servo direction signs");
+  }
+  if (!detail::finiteIn(pidKp, 1e-4f, 1000.0f)) return ENCODERLESS_FSTR("pidKp");
+  if (!detail::finiteIn(pidKi, 0.0f, 10000.0f)) return ENCODERLESS_FSTR("pidKi");
+  if (!detail::finiteIn(pidKd, 0.0f, 1000.0f)) return ENCODERLESS_FSTR("pidKd");
+  if (!detail::finiteIn(pidKu, 0.0f, 10000.0f)) return ENCODERLESS_FSTR("pidKu");
+  if (!detail::finiteIn(pidTuS, 0.0f, 10.0f)) return ENCODERLESS_FSTR("pidTuS");
+  if (pidRule > kTuningRuleNoOvershoot) return ENCODERLESS_FSTR("pidRule");
+  for (uint8_t d = 0; d < 2; ++d) {
+    if (speedPointCount[d] < 1 || speedPointCount[d] > kSpeedPointsMax)
+      return ENCODERLESS_FSTR("speedPointCount");
+    for (uint8_t i = 0; i < speedPointCount[d]; ++i) {
+      const SpeedPoint& p = speed[d][i];
+      if (!detail::finiteIn(p.commandRadS, 1e-3f, 20.0f) || !detail::finiteIn(p.speedCmS, 1e-3f, 200.0f))
+        return ENCODERLESS_FSTR("speed point");
+      if (i > 0 && !(p.commandRadS > speed[d][i - 1].commandRadS))
+        return ENCODERLESS_FSTR("speed points not ascending");
+    }
+  }
+  if (!detail::finiteIn(irKVoltCm, 1.0f, 200.0f)) return ENCODERLESS_FSTR("irKVoltCm");
+  if (!detail::finiteIn(irCVolt, -1.0f, 5.0f)) return ENCODERLESS_FSTR("irCVolt");
+  if (!detail::finiteIn(calibrationDurationS, 0.0f, 3600.0f)) return ENCODERLESS_FSTR("calibrationDurationS");
+  return nullptr;
+}
+
+}  // namespace encoderless
+
+#endif  // ENCODERLESS_CALIB_CALIBRATION_RECORD_H
