@@ -45,6 +45,9 @@ class FakeI2cBus {
     for (uint8_t i = 0; i < kMaxDevices; ++i)
       if (devs_[i] && addrs_[i] == addr7) devs_[i] = nullptr;
   }
+  /// The device model at a 7-bit address, or nullptr. The firmware harness's TWI slave puts it on
+  /// simavr's bus byte by byte (so fault injection below does not apply there).
+  I2cDeviceModel* device(uint8_t addr7) const { return find(addr7); }
 
   // Fault injection: the next `n` transfers fail with the given status (BusNack, BusTimeout or
   // BusError) without reaching the device. failAlways() keeps failing until clearFaults().
