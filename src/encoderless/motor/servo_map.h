@@ -1,0 +1,142 @@
+// The learned map of one continuous-rotation servo: a rotation-rate contribution omega (rad/s of
+// robot yaw when only this wheel turns, CCW positive) to a pulse width. Per direction it is the
+// thesis's straight line from the dead-zone edge to the top of the linear region; beyond the top a
+// request is clamped and flagged, never extrapolated. Which side of the dead band turns the robot
+// CCW is learned (the sign), so wiring and mounting do not matter.
+#ifndef ENCODERLESS_MOTOR_SERVO_MAP_H
+#define ENCODERLESS_MOTOR_SERVO_MAP_H
+
+#include <math.h>
+#include <stdint.h>
+
+#include "../core/numeric.h"
+#include "../core/status.h"
+
+namespace encoderless {
+
+/// Requests smaller than this (rad/s) mean "stand still" (the thesis used the same 0.001 rad/s).
+constexpr float kServoStopRateRadS = 0.001f;
+
+/// One direction of one servo: omega = topRateRadS * (pulse - zeroPulseUs) / (topPulseUs - zeroPulseUs)
+/// for pulses between zeroPulseUs (where the line meets omega = 0, the dead-zone edge) and
+/// topPulseUs (top of the linear region). Plain data, so a calibration record can store it.
+struct ServoDirection {
+  float zeroPulseUs;  ///< pulse where the fitted line crosses omega = 0 (µs)
+  float topPulseUs;   ///< top of the linear region (µs)
+  float topRateRadS;  ///< omega at topPulseUs (rad/s, signed; its sign names the direction)
+
+  /// True when the line is usable: distinct pulses, a non-zero finite top rate.
+  bool valid() const {
+    return isFiniteF(zeroPulseUs) && isFiniteF(topPulseUs) && isFiniteF(topRateRadS) &&
+           absOf(topPulseUs - zeroPulseUs) >= 1.0f && absOf(topRateRadS) > kServoStopRateRadS;
+  }
+  /// Rate change per µs of pulse along the line (rad/s per µs, signed).
+  float slopeRadSPerUs() const { return topRateRadS / (topPulseUs - zeroPulseUs); }
+};
+
+/// What a servo should do for a requested omega.
+struct ServoCommand {
+  uint16_t pulseUs;  ///< pulse to write (the stop pulse when stop is true)
+  bool stop;         ///< omega was (nearly) zero: the caller may send no pulses at all
+  bool saturated;    ///< omega was beyond the linear region and was clamped to its top
+};
+
+class ServoMap {
+ public:
+  /// An empty (invalid) map; toPulse() then always says stop.
+  ServoMap() : positive_{0, 0, 0}, negative_{0, 0, 0}, stopPulseUs_(1500) {}
+
+  /// Build from the two directions (positive: the one whose topRateRadS > 0). The stop pulse is
+  /// the middle of the dead band between the two zero pulses. Returns InvalidArgument (and leaves
+  /// the map unchanged) if a line is unusable, the signs are not one positive and one negative, or
+  /// the two lines do not lie on opposite sides of a dead band.
+  Status set(const ServoDirection& positive, const ServoDirection& negative) {
+    if (!positive.valid() || !negative.valid()) return Status::InvalidArgument;
+    if (!(positive.topRateRadS > 0.0f) || !(negative.topRateRadS < 0.0f)) return Status::InvalidArgument;
+    // Each line must rise away from the dead band, and the bands' outer sides must face away from
+    // each other: the positive line's top lies on the far side of its zero from the negative line.
+    const float sp = positive.topPulseUs - positive.zeroPulseUs;
+    const float sn = negative.topPulseUs - negative.zeroPulseUs;
+    if ((sp > 0.0f) == (sn > 0.0f)) return Status::InvalidArgument;
+    if (sp > 0.0f ? positive.zeroPulseUs < negative.zeroPulseUs : positive.zeroPulseUs > negative.zeroPulseUs)
+      return Status::InvalidArgument;
+    positive_ = positive;
+    negative_ = negative;
+    stopPulseUs_ = uint16_t(lroundf(0.5f * (positive.zeroPulseUs + negative.zeroPulseUs)));
+    return Status::Ok;
+  }
+
+  /// The thesis's fit for one direction: the line through the dead-zone edge (first pulse that
+  /// moved, and the rate seen there) and the top point (e.g. 1300 or 1650 µs and its rate). Rates
+  /// in rad/s, same sign, |topRate| > |edgeRate|. On bad points the result is not valid().
+  static ServoDirection lineThrough(float edgePulseUs, float edgeRateRadS, float topPulseUs, float topRateRadS) {
+    ServoDirection d = {0.0f, 0.0f, 0.0f};
+    const float dr = topRateRadS - edgeRateRadS;
+    if (!(edgeRateRadS * topRateRadS >= 0.0f) || !(absOf(topRateRadS) > absOf(edgeRateRadS)) ||
+        !(absOf(topPulseUs - edgePulseUs) >= 1.0f))
+      return d;
+    d.zeroPulseUs = edgePulseUs - edgeRateRadS * (topPulseUs - edgePulseUs) / dr;
+    d.topPulseUs = topPulseUs;
+    d.topRateRadS = topRateRadS;
+    return d;
+  }
+
+  bool valid() const { return positive_.valid() && negative_.valid(); }
+  const ServoDirection& positive() const { return positive_; }
+  const ServoDirection& negative() const { return negative_; }
+  /// Middle of the dead band (µs): what to write when pulses must keep going but the wheel must not turn.
+  uint16_t stopPulseUs() const { return stopPulseUs_; }
+  /// Largest omega this servo delivers inside the linear region (rad/s, > 0; 0 if invalid).
+  float maxPositiveRadS() const { return valid() ? positive_.topRateRadS : 0.0f; }
+  /// Most negative omega inside the linear region (rad/s, < 0; 0 if invalid).
+  float maxNegativeRadS() const { return valid() ? negative_.topRateRadS : 0.0f; }
+  /// +1 if pulses above the dead band turn the robot CCW, -1 if pulses below do (0 if invalid).
+  int8_t sign() const {
+    return valid() ? int8_t(positive_.topPulseUs > positive_.zeroPulseUs ? 1 : -1) : int8_t(0);
+  }
+
+  /// Pulse for omega (rad/s). |omega| < kServoStopRateRadS (or NaN, or an invalid map) gives stop;
+  /// beyond the linear region the pulse is the top of the region and saturated is set.
+  ServoCommand toPulse(float omegaRadS) const {
+    ServoCommand c = {stopPulseUs_, true, false};
+    if (!valid() || !isFiniteF(omegaRadS) || absOf(omegaRadS) < kServoStopRateRadS) return c;
+    const ServoDirection& d = omegaRadS > 0.0f ? positive_ : negative_;
+    float f = omegaRadS / d.topRateRadS;  // > 0
+    if (f > 1.0f) {
+      f = 1.0f;
+      c.saturated = true;
+    }
+    c.pulseUs = uint16_t(lroundf(d.zeroPulseUs + f * (d.topPulseUs - d.zeroPulseUs)));
+    c.stop = false;
+    return c;
+  }
+
+  /// The model's omega for a pulse (rad/s): 0 inside the dead band, the line up to the top of the
+  /// linear region, and the top rate past it (the model knows nothing beyond; *saturated set).
+  float rateAt(float pulseUs, bool* saturated = nullptr) const {
+    if (saturated) *saturated = false;
+    if (!valid()) return 0.0f;
+    const ServoDirection* ds[2] = {&positive_, &negative_};
+    for (uint8_t i = 0; i < 2; ++i) {
+      const ServoDirection& d = *ds[i];
+      const float span = d.topPulseUs - d.zeroPulseUs;
+      const float f = (pulseUs - d.zeroPulseUs) / span;
+      if (f <= 0.0f) continue;
+      if (f > 1.0f) {
+        if (saturated) *saturated = true;
+        return d.topRateRadS;
+      }
+      return f * d.topRateRadS;
+    }
+    return 0.0f;
+  }
+
+ private:
+  ServoDirection positive_;
+  ServoDirection negative_;
+  uint16_t stopPulseUs_;
+};
+
+}  // namespace encoderless
+
+#endif  // ENCODERLESS_MOTOR_SERVO_MAP_H
