@@ -107,8 +107,8 @@ void checkSweep(const std::string& file, const std::string& motor) {
                  << " %), linear to " << r.map.positive().topPulseUs << "/" << r.map.negative().topPulseUs
                  << " us, residual " << r.residualLowRadS << "/" << r.residualHighRadS << " rad/s");
   }
-  // Sanity of the shape: these servos turn the robot CCW for pulses below the band, linear rates
-  // of 1.2-1.5 rad/s at the top of the region, residuals at the level of the gyro noise.
+  // Sanity of the shape: in the files' sign convention pulses below the band give positive rates;
+  // linear rates of 1.2-1.5 rad/s at the top of the region; residuals at the gyro-noise level.
   CHECK(r.map.sign() == -1);
   CHECK(r.map.maxPositiveRadS() > 1.0f);
   CHECK(r.map.maxNegativeRadS() < -1.0f);
