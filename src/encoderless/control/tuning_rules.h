@@ -1,0 +1,107 @@
+// Closed-loop tuning rules: from the ultimate gain Ku and period Tu to PID gains. Each rule is a
+// row of the textbook table (Kp as a multiple of Ku, Ti and Td as multiples of Tu); the gains come
+// out in per-second form, Ki = Kp/Ti and Kd = Kp*Td. Also the result struct both auto-tuners fill.
+#ifndef ENCODERLESS_CONTROL_TUNING_RULES_H
+#define ENCODERLESS_CONTROL_TUNING_RULES_H
+
+#include <stdint.h>
+
+#include "../core/flash_string.h"
+#include "../core/numeric.h"
+#include "../core/status.h"
+#include "pid.h"
+
+namespace encoderless {
+
+/// Numbers are stable (stored in the calibration record as kTuningRule*); append, never renumber.
+enum class TuningRule : uint8_t {
+  None = 0,
+  ZieglerNicholsPid = 1,   ///< classic: 0.6 Ku, Ti = Tu/2, Td = Tu/8
+  ThesisZieglerNichols = 2,///< the thesis's ZN row: Ku/1.7, Tu/2, Tu/8
+  TyreusLuybenPid = 3,     ///< Ku/2.2, 2.2 Tu, Tu/6.3 (what the thesis used)
+  TyreusLuybenPi = 4,      ///< Ku/3.2, 2.2 Tu
+  PessenIntegral = 5,      ///< 0.7 Ku, 0.4 Tu, 0.15 Tu
+  SomeOvershoot = 6,       ///< 0.33 Ku, Tu/2, 0.33 Tu
+  NoOvershoot = 7,         ///< 0.2 Ku, Tu/2, 0.33 Tu
+  ZieglerNicholsPi = 8,    ///< 0.45 Ku, Tu/1.2
+  ZieglerNicholsP = 9      ///< 0.5 Ku
+};
+
+/// One row of the table: Kp = kpPerKu*Ku, Ti = tiPerTu*Tu (0: no integral), Td = tdPerTu*Tu.
+struct TuningConstants {
+  float kpPerKu;
+  float tiPerTu;
+  float tdPerTu;
+};
+
+/// The row for a rule (all zero for None or an unknown value).
+inline TuningConstants tuningConstants(TuningRule rule) {
+  switch (rule) {
+    case TuningRule::ZieglerNicholsPid: return {0.6f, 0.5f, 0.125f};
+    case TuningRule::ThesisZieglerNichols: return {1.0f / 1.7f, 0.5f, 0.125f};
+    case TuningRule::TyreusLuybenPid: return {1.0f / 2.2f, 2.2f, 1.0f / 6.3f};
+    case TuningRule::TyreusLuybenPi: return {1.0f / 3.2f, 2.2f, 0.0f};
+    case TuningRule::PessenIntegral: return {0.7f, 0.4f, 0.15f};
+    case TuningRule::SomeOvershoot: return {0.33f, 0.5f, 0.33f};
+    case TuningRule::NoOvershoot: return {0.2f, 0.5f, 0.33f};
+    case TuningRule::ZieglerNicholsPi: return {0.45f, 1.0f / 1.2f, 0.0f};
+    case TuningRule::ZieglerNicholsP: return {0.5f, 0.0f, 0.0f};
+    case TuningRule::None: break;
+  }
+  return {0.0f, 0.0f, 0.0f};
+}
+
+/// Readable rule name (flash on AVR).
+inline FlashStr toString(TuningRule rule) {
+  switch (rule) {
+    case TuningRule::None: return ENCODERLESS_FSTR("none");
+    case TuningRule::ZieglerNicholsPid: return ENCODERLESS_FSTR("Ziegler-Nichols PID");
+    case TuningRule::ThesisZieglerNichols: return ENCODERLESS_FSTR("Ziegler-Nichols (thesis row)");
+    case TuningRule::TyreusLuybenPid: return ENCODERLESS_FSTR("Tyreus-Luyben PID");
+    case TuningRule::TyreusLuybenPi: return ENCODERLESS_FSTR("Tyreus-Luyben PI");
+    case TuningRule::PessenIntegral: return ENCODERLESS_FSTR("Pessen integral");
+    case TuningRule::SomeOvershoot: return ENCODERLESS_FSTR("some overshoot");
+    case TuningRule::NoOvershoot: return ENCODERLESS_FSTR("no overshoot");
+    case TuningRule::ZieglerNicholsPi: return ENCODERLESS_FSTR("Ziegler-Nichols PI");
+    case TuningRule::ZieglerNicholsP: return ENCODERLESS_FSTR("Ziegler-Nichols P");
+  }
+  return ENCODERLESS_FSTR("unknown");
+}
+
+/// PID gains for a rule: kp = c.kpPerKu*Ku, ki = kp/Ti (per second), kd = kp*Td (seconds).
+/// ultimateGain in output units per error unit (1/s for deg -> deg/s), ultimatePeriodS in s.
+/// Non-positive or non-finite inputs give all-zero gains.
+inline PidGains gainsFor(TuningRule rule, float ultimateGain, float ultimatePeriodS) {
+  PidGains g = {0.0f, 0.0f, 0.0f};
+  if (!isFiniteF(ultimateGain) || !isFiniteF(ultimatePeriodS) || !(ultimateGain > 0.0f) ||
+      !(ultimatePeriodS > 0.0f))
+    return g;
+  const TuningConstants c = tuningConstants(rule);
+  g.kp = c.kpPerKu * ultimateGain;
+  const float ti = c.tiPerTu * ultimatePeriodS;
+  g.ki = ti > 0.0f ? g.kp / ti : 0.0f;
+  g.kd = g.kp * c.tdPerTu * ultimatePeriodS;
+  return g;
+}
+
+/// What an auto-tuner found, with units in the names. Gains are valid only when status is Ok.
+struct TuningResult {
+  Status status;          ///< Ok, Busy, NoOscillation, Timeout, OutOfRange (heading bound), Aborted...
+  float ultimateGain;     ///< Ku: (deg/s of yaw rate) per deg of error = 1/s
+  float ultimatePeriodS;  ///< Tu, s
+  float amplitudeDeg;     ///< heading-error amplitude of the oscillation used, deg
+  float durationS;        ///< how long the experiment ran, s
+  uint8_t trials;         ///< gains tried (search) or cycles measured (relay)
+  TuningRule rule;
+  PidGains gains;         ///< kp 1/s, ki 1/s^2, kd dimensionless (deg/s per deg/s)
+};
+
+/// Fill rule and gains of a result from its Ku and Tu (leaves gains zero unless status is Ok).
+inline void applyRule(TuningResult& r, TuningRule rule) {
+  r.rule = rule;
+  r.gains = r.status == Status::Ok ? gainsFor(rule, r.ultimateGain, r.ultimatePeriodS) : PidGains{0.0f, 0.0f, 0.0f};
+}
+
+}  // namespace encoderless
+
+#endif  // ENCODERLESS_CONTROL_TUNING_RULES_H
