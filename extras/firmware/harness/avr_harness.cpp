@@ -1,0 +1,449 @@
+#include "avr_harness.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+
+#include <algorithm>
+#include <chrono>
+#include <fstream>
+#include <iterator>
+
+#include <avr_adc.h>
+#include <avr_eeprom.h>
+#include <avr_ioport.h>
+#include <avr_twi.h>
+#include <avr_uart.h>
+#include <sim_avr.h>
+#include <sim_cycle_timers.h>
+#include <sim_elf.h>
+#include <sim_io.h>
+#include <sim_time.h>
+#include <sim_irq.h>
+
+namespace firmware {
+
+namespace {
+
+// simavr's default logger prints load messages even when asked to be quiet; keep only errors.
+uint32_t gSimavrErrors = 0;
+void quietLogger(avr_t*, const int level, const char* format, va_list ap) {
+  if (level > LOG_ERROR) return;
+  ++gSimavrErrors;
+  fputs("simavr: ", stderr);
+  vfprintf(stderr, format, ap);
+}
+
+// The default sleep callback usleep()s in real time; the harness runs as fast as it can.
+void noSleep(avr_t*, avr_cycle_count_t) {}
+
+uint32_t twiMsg(uint8_t msg, uint8_t addr, uint8_t data) {
+  avr_twi_msg_irq_t m;
+  m.u.v = 0;
+  m.u.twi.msg = msg;
+  m.u.twi.addr = addr;
+  m.u.twi.data = data;
+  return m.u.v;
+}
+
+void uartCb(avr_irq_t*, uint32_t value, void* p) { static_cast<AvrHarness*>(p)->onUartByte(uint8_t(value)); }
+void adcCb(avr_irq_t*, uint32_t value, void* p) { static_cast<AvrHarness*>(p)->onAdcTrigger(value); }
+void twiCb(avr_irq_t*, uint32_t value, void* p) { static_cast<AvrHarness*>(p)->onTwi(value); }
+avr_cycle_count_t tickCb(avr_t*, avr_cycle_count_t when, void* p) {
+  return static_cast<AvrHarness*>(p)->onTick(when);
+}
+
+}  // namespace
+
+const char* RunResult::endName() const {
+  switch (end) {
+    case End::TimeLimit: return "time-limit";
+    case End::Marker: return "marker";
+    case End::Crashed: return "crashed";
+    case End::Done: return "stopped";
+  }
+  return "?";
+}
+
+// One watched Arduino pin (servo output, profiling output or driven input).
+struct AvrHarness::PinWatch {
+  AvrHarness* self = nullptr;
+  uint8_t pin = 0;
+  bool servo = false, profile = false;
+  int level = 0;
+  bool sawRise = false;
+  bool active = false;               // pulses are arriving (servoWrite sent, servoStop not yet)
+  uint64_t riseCycle = 0, lastRiseCycle = 0, lastFallCycle = 0;
+  uint64_t twiAtRise = 0;
+  avr_irq_t* irq = nullptr;
+};
+
+AvrHarness::AvrHarness(sim::Board& board, const HarnessOptions& opt) : board_(board), opt_(opt) {}
+
+AvrHarness::~AvrHarness() {
+  if (avr_) avr_terminate(avr_);
+  for (auto* w : watches_) delete w;
+}
+
+long AvrHarness::symbolAddress(const std::string& name) const {
+  for (const auto& s : symbolList_)
+    if (s.first == name) return s.second;
+  return -1;
+}
+
+uint64_t AvrHarness::usNow() const { return avr_->cycle / (avr_->frequency / 1000000u); }
+
+void AvrHarness::advanceWorld() {
+  uint64_t now = usNow();
+  if (now > lastAdvanceUs_) {
+    board_.advanceTo(now);
+    lastAdvanceUs_ = now;
+  }
+}
+
+uint64_t AvrHarness::twiBusyNow() const {
+  return res_.twiBusyCycles + (twiActive_ ? avr_->cycle - twiStartCycle_ : 0);
+}
+
+bool AvrHarness::load() {
+  avr_global_logger_set(quietLogger);
+  static elf_firmware_t fw;  // large; one harness per process
+  memset(&fw, 0, sizeof fw);
+  if (elf_read_firmware(opt_.elf.c_str(), &fw) != 0) {
+    fprintf(stderr, "harness: cannot read ELF %s\n", opt_.elf.c_str());
+    return false;
+  }
+  snprintf(fw.mmcu, sizeof fw.mmcu, "%s", mcuName(opt_.board));
+  fw.frequency = 16000000;
+  fw.vcc = fw.avcc = fw.aref = 5000;  // mV; analogReference(DEFAULT) is AVCC
+  avr_ = avr_make_mcu_by_name(fw.mmcu);
+  if (!avr_) {
+    fprintf(stderr, "harness: simavr does not know %s\n", fw.mmcu);
+    return false;
+  }
+  avr_init(avr_);
+  avr_->log = LOG_ERROR;
+  avr_->sleep = noSleep;
+  avr_load_firmware(avr_, &fw);
+  for (uint32_t i = 0; i < fw.symbolcount; ++i)
+    if (fw.symbol[i]) symbolList_.emplace_back(fw.symbol[i]->symbol, long(fw.symbol[i]->addr));
+
+  // EEPROM preload (after the ELF's own .eeprom section, which the file overrides).
+  if (!opt_.eepromFile.empty()) {
+    std::ifstream f(opt_.eepromFile, std::ios::binary);
+    if (f) {
+      std::vector<uint8_t> buf((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+      buf.resize(std::min<size_t>(buf.size(), avr_->e2end + 1));
+      if (!buf.empty()) {
+        avr_eeprom_desc_t d{buf.data(), 0, uint32_t(buf.size())};
+        avr_ioctl(avr_, AVR_IOCTL_EEPROM_SET, &d);
+      }
+    }
+  }
+
+  // UART0: no console printing by simavr, no real-time sleeping while the firmware polls.
+  uint32_t flags = 0;
+  avr_ioctl(avr_, AVR_IOCTL_UART_GET_FLAGS('0'), &flags);
+  flags &= ~uint32_t(AVR_UART_FLAG_STDIO | AVR_UART_FLAG_POLL_SLEEP);
+  avr_ioctl(avr_, AVR_IOCTL_UART_SET_FLAGS('0'), &flags);
+  avr_irq_register_notify(avr_io_getirq(avr_, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUTPUT), uartCb, this);
+
+  avr_irq_register_notify(avr_io_getirq(avr_, AVR_IOCTL_ADC_GETIRQ, ADC_IRQ_OUT_TRIGGER), adcCb, this);
+
+  // Pins.
+  auto watch = [&](uint8_t pin) -> PinWatch* {
+    for (auto* w : watches_)
+      if (w->pin == pin) return w;
+    AvrPin ap = avrPin(opt_.board, pin);
+    if (!ap.valid()) {
+      fprintf(stderr, "harness: %s has no pin %u\n", boardName(opt_.board), pin);
+      return nullptr;
+    }
+    auto* w = new PinWatch;
+    w->self = this;
+    w->pin = pin;
+    w->irq = avr_io_getirq(avr_, AVR_IOCTL_IOPORT_GETIRQ(ap.port), ap.bit);
+    if (!w->irq) {
+      fprintf(stderr, "harness: no IRQ for port %c bit %u\n", ap.port, ap.bit);
+      delete w;
+      return nullptr;
+    }
+    watches_.push_back(w);
+    return w;
+  };
+  for (uint8_t pin : opt_.servoPins) {
+    PinWatch* w = watch(pin);
+    if (!w) return false;
+    w->servo = true;
+    res_.pulses[pin];
+  }
+  for (uint8_t pin : opt_.profilePins) {
+    PinWatch* w = watch(pin);
+    if (!w) return false;
+    w->profile = true;
+    res_.profiles[pin];
+  }
+  for (auto* w : watches_)
+    avr_irq_register_notify(
+        w->irq,
+        [](avr_irq_t*, uint32_t value, void* p) {
+          auto* pw = static_cast<PinWatch*>(p);
+          pw->self->onPinEdge(pw->pin, value);
+        },
+        w);
+  for (uint8_t pin : opt_.inputPins) {
+    AvrPin ap = avrPin(opt_.board, pin);
+    if (!ap.valid()) {
+      fprintf(stderr, "harness: %s has no pin %u\n", boardName(opt_.board), pin);
+      return false;
+    }
+    inputLevels_[pin] = -1;
+  }
+  driveInputs(true);
+
+  // TWI slave: one pair of IRQs answers for every address on the bus.
+  static const char* names[2] = {"twi.slave.out", "twi.slave.in"};
+  twiIrqs_ = avr_alloc_irq(&avr_->irq_pool, 0, 2, names);
+  avr_irq_register_notify(twiIrqs_ + 1, twiCb, this);
+  avr_connect_irq(avr_io_getirq(avr_, AVR_IOCTL_TWI_GETIRQ(0), TWI_IRQ_OUTPUT), twiIrqs_ + 1);
+  avr_connect_irq(twiIrqs_ + 0, avr_io_getirq(avr_, AVR_IOCTL_TWI_GETIRQ(0), TWI_IRQ_INPUT));
+
+  avr_cycle_timer_register_usec(avr_, opt_.tickUs, tickCb, this);
+  nextSendUs_ = uint64_t(opt_.sendAtS * 1e6);
+  return true;
+}
+
+void AvrHarness::onUartByte(uint8_t b) {
+  if (b == '\r') return;
+  if (b != '\n') {
+    line_.push_back(char(b));
+    return;
+  }
+  ++res_.uartLines;
+  if (opt_.echoUart) {
+    fprintf(stdout, "%s%s\n", opt_.uartPrefix.c_str(), line_.c_str());
+    fflush(stdout);
+  }
+  board_.serialWrite(line_.data(), line_.size());
+  board_.serialWrite("\n", 1);
+  if (!opt_.until.empty() && line_.find(opt_.until) != std::string::npos) markerSeen_ = true;
+  line_.clear();
+}
+
+void AvrHarness::onAdcTrigger(uint32_t muxValue) {
+  union {
+    avr_adc_mux_t mux;
+    uint32_t v;
+  } u;
+  memset(&u, 0, sizeof u);
+  u.v = muxValue;
+  if (u.mux.kind != ADC_MUX_SINGLE) return;
+  advanceWorld();
+  uint8_t ch = uint8_t(u.mux.src);
+  uint32_t count = std::min<uint32_t>(board_.analogRead(ch), 1023);
+  // simavr converts with floor(mV * 1023 / 5000); the smallest mV giving `count` reads back exactly.
+  uint32_t mv = (count * 5000u + 1022u) / 1023u;
+  ++res_.adcConversions;
+  avr_raise_irq(avr_io_getirq(avr_, AVR_IOCTL_ADC_GETIRQ, ADC_IRQ_ADC0 + ch), mv);
+}
+
+void AvrHarness::onPinEdge(uint8_t arduinoPin, uint32_t value) {
+  PinWatch* w = nullptr;
+  for (auto* x : watches_)
+    if (x->pin == arduinoPin) w = x;
+  if (!w) return;
+  int level = int(value & 1);
+  if (level == w->level) return;
+  w->level = level;
+  uint64_t c = avr_->cycle;
+  const double cyclesPerUs = avr_->frequency / 1e6;
+  if (level) {
+    if (w->servo && w->sawRise) res_.pulses[arduinoPin].lastPeriodUs = (c - w->riseCycle) / cyclesPerUs;
+    w->riseCycle = c;
+    w->sawRise = true;
+    w->twiAtRise = twiBusyNow();
+    return;
+  }
+  if (!w->sawRise) return;
+  uint64_t high = c - w->riseCycle;
+  if (w->profile) {
+    ProfileStats& ps = res_.profiles[arduinoPin];
+    ps.highCycles.push_back(high);
+    ps.twiCycles.push_back(twiBusyNow() - w->twiAtRise);
+    ps.riseCycles.push_back(w->riseCycle);
+  }
+  if (w->servo) {
+    double us = high / cyclesPerUs;
+    PulseStats& st = res_.pulses[arduinoPin];
+    if (st.count == 0 || us < st.minUs) st.minUs = us;
+    if (st.count == 0 || us > st.maxUs) st.maxUs = us;
+    ++st.count;
+    st.sumUs += us;
+    st.lastUs = us;
+    ++st.widthsUs[lround(us)];
+    if (!opt_.pulsesCsv.empty()) res_.pulseLog.push_back({w->riseCycle, arduinoPin, us});
+    advanceWorld();
+    board_.servoWrite(arduinoPin, uint16_t(lround(us)));
+    w->active = true;
+    w->lastFallCycle = c;
+  }
+}
+
+void AvrHarness::onTwi(uint32_t msgValue) {
+  avr_twi_msg_irq_t m;
+  m.u.v = msgValue;
+  uint8_t msg = m.u.twi.msg, addr = m.u.twi.addr, data = m.u.twi.data;
+  avr_irq_t* reply = twiIrqs_ + 0;
+  if (msg & TWI_COND_STOP) {
+    ++res_.twiStops;
+    if (twiActive_) res_.twiBusyCycles += avr_->cycle - twiStartCycle_;
+    twiActive_ = false;
+    twiDev_ = nullptr;
+  }
+  if (msg & TWI_COND_START) {
+    ++res_.twiStarts;
+    if (!twiActive_) {
+      twiActive_ = true;
+      twiStartCycle_ = avr_->cycle;
+    }
+    advanceWorld();
+    twiDev_ = board_.i2c().device(uint8_t(addr >> 1));
+    twiRead_ = (addr & 1) != 0;
+    twiFirstWrite_ = !twiRead_;
+    if (twiDev_) {
+      avr_raise_irq(reply, twiMsg(TWI_COND_ACK, addr, 1));
+    } else {
+      ++res_.twiNacks;  // no reply: the master sees a NACK
+    }
+    return;
+  }
+  if ((msg & TWI_COND_WRITE) && twiDev_ && !twiRead_) {
+    ++res_.twiWrites;
+    if (twiFirstWrite_) {
+      twiDev_->selectRegister(data);
+      twiFirstWrite_ = false;
+    } else {
+      twiDev_->writeByte(data);
+    }
+    avr_raise_irq(reply, twiMsg(TWI_COND_ACK, addr, 1));
+    return;
+  }
+  if ((msg & TWI_COND_READ) && twiDev_ && twiRead_) {
+    ++res_.twiReads;
+    avr_raise_irq(reply, twiMsg(TWI_COND_READ, addr, twiDev_->readByte()));
+  }
+}
+
+uint64_t AvrHarness::onTick(uint64_t when) {
+  advanceWorld();
+  const uint64_t c = avr_->cycle;
+  const uint64_t stopAfter = uint64_t(45000) * (avr_->frequency / 1000000u);  // > 2 frames of 20 ms
+  for (auto* w : watches_) {
+    if (w->servo && w->active && c - w->lastFallCycle > stopAfter) {
+      w->active = false;
+      ++res_.pulses[w->pin].stops;
+      board_.servoStop(w->pin);
+    }
+  }
+  driveInputs(false);
+  uint64_t now = usNow();
+  if (now >= nextSendUs_) {
+    int b = -1;
+    if (sendPos_ < opt_.sendText.size())
+      b = uint8_t(opt_.sendText[sendPos_++]);
+    else
+      b = board_.serialRead();
+    if (b >= 0) {
+      avr_raise_irq(avr_io_getirq(avr_, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_INPUT), uint32_t(b));
+      nextSendUs_ = now + 1000;  // one byte per ms: slower than any baud rate the sketches use
+    }
+  }
+  return when + avr_usec_to_cycles(avr_, opt_.tickUs);
+}
+
+// An input is driven as simavr's "external pull" of its port (which wins over the internal pull-up
+// when the firmware writes PORT) and, for an immediate PIN update, by raising the pin's IRQ.
+void AvrHarness::driveInputs(bool force) {
+  for (auto& in : inputLevels_) {
+    int level = board_.digitalRead(in.first) ? 1 : 0;
+    if (level == in.second && !force) continue;
+    in.second = level;
+    AvrPin ap = avrPin(opt_.board, in.first);
+    ExternalPull& ext = externalPulls_[ap.port];
+    ext.mask = uint8_t(ext.mask | (1u << ap.bit));
+    ext.value = uint8_t(level ? (ext.value | (1u << ap.bit)) : (ext.value & ~(1u << ap.bit)));
+    avr_ioport_external_t e;
+    memset(&e, 0, sizeof e);
+    e.name = uint8_t(ap.port);
+    e.mask = ext.mask;
+    e.value = ext.value;
+    avr_ioctl(avr_, AVR_IOCTL_IOPORT_SET_EXTERNAL(ap.port), &e);
+    avr_raise_irq(avr_io_getirq(avr_, AVR_IOCTL_IOPORT_GETIRQ(ap.port), ap.bit), uint32_t(level));
+  }
+}
+
+void AvrHarness::saveEeprom() {
+  const uint32_t n = avr_->e2end + 1;
+  std::vector<uint8_t> buf(n, 0xFF);
+  avr_eeprom_desc_t d{buf.data(), 0, n};
+  avr_ioctl(avr_, AVR_IOCTL_EEPROM_GET, &d);
+  if (d.ee && d.ee != buf.data()) memcpy(buf.data(), d.ee, n);
+  uint16_t bn = std::min<uint32_t>(board_.eepromSize(), n);
+  if (board_.eeprom() && bn) memcpy(board_.eeprom(), buf.data(), bn);
+  if (opt_.eepromFile.empty()) return;
+  std::ofstream f(opt_.eepromFile, std::ios::binary | std::ios::trunc);
+  f.write(reinterpret_cast<const char*>(buf.data()), std::streamsize(n));
+  if (!f) fprintf(stderr, "harness: cannot write %s\n", opt_.eepromFile.c_str());
+}
+
+RunResult AvrHarness::run() {
+  const uint64_t endCycle = uint64_t(opt_.seconds * avr_->frequency);
+  auto t0 = std::chrono::steady_clock::now();
+  gSimavrErrors = 0;
+  for (;;) {
+    int st = avr_run(avr_);
+    if (st == cpu_Crashed) {
+      res_.end = RunResult::End::Crashed;
+      break;
+    }
+    if (st == cpu_Done) {
+      res_.end = RunResult::End::Done;
+      break;
+    }
+    if (markerSeen_) {
+      res_.end = RunResult::End::Marker;
+      break;
+    }
+    if (avr_->cycle >= endCycle) {
+      res_.end = RunResult::End::TimeLimit;
+      break;
+    }
+  }
+  auto t1 = std::chrono::steady_clock::now();
+  if (!line_.empty() && opt_.echoUart) {
+    fprintf(stdout, "%s%s\n", opt_.uartPrefix.c_str(), line_.c_str());
+    fflush(stdout);
+  }
+  advanceWorld();
+  if (twiActive_) res_.twiBusyCycles += avr_->cycle - twiStartCycle_, twiActive_ = false;
+  saveEeprom();
+  res_.cycles = avr_->cycle;
+  res_.simulatedS = double(avr_->cycle) / avr_->frequency;
+  res_.wallS = std::chrono::duration<double>(t1 - t0).count();
+  res_.simavrErrors = gSimavrErrors;
+  if (!opt_.pulsesCsv.empty()) {
+    FILE* f = fopen(opt_.pulsesCsv.c_str(), "w");
+    if (f) {
+      fprintf(f, "time_s,pin,width_us\n");
+      for (const auto& p : res_.pulseLog)
+        fprintf(f, "%.7f,%u,%.4f\n", double(p.riseCycle) / avr_->frequency, p.pin, p.widthUs);
+      fclose(f);
+    } else {
+      fprintf(stderr, "harness: cannot write %s\n", opt_.pulsesCsv.c_str());
+    }
+  }
+  return res_;
+}
+
+}  // namespace firmware

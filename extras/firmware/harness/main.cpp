@@ -1,0 +1,226 @@
+// el-firmware-harness: command line of the firmware-in-the-loop harness. extras/firmware/run builds
+// the sketch and calls this; see extras/firmware/README.md for the options.
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <algorithm>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "avr_harness.h"
+#include "test_board.h"
+#ifdef EL_HAVE_ROBOT_BOARD
+#include "robot_board_factory.h"
+#endif
+
+namespace {
+
+void usage() {
+  fputs(
+      "usage: el-firmware-harness --elf FILE [options]\n"
+      "  --board mega|uno        MCU to simulate (default mega), 16 MHz\n"
+      "  --seconds N             simulated-time limit (default 10)\n"
+      "  --until TEXT            stop after a UART line containing TEXT; exit 3 if it never comes\n"
+      "  --eeprom FILE           EEPROM image loaded before and saved after the run\n"
+      "  --servo-pins L,R        pins whose pulses drive the servos (default 7,6)\n"
+      "  --input-pins P,...      digital inputs driven from the board (e.g. the button)\n"
+      "  --profile-pins P,...    pins whose high intervals are timed in cycles\n"
+      "  --send TEXT             bytes typed into UART0 (one per ms) from --send-at S\n"
+      "  --prefix TEXT           printed before each UART line\n"
+      "  --quiet                 do not print UART lines\n"
+      "  --stats FILE            write key=value results\n"
+      "  --pulses-csv FILE       write every servo pulse (time_s,pin,width_us)\n"
+      "  --tick-us N             world/input tick period (default 250)\n"
+      "  --robot FILE [--seed N] the virtual robot (default board when built with the simulator)\n"
+      "  --test-board            a simple board instead: register device at 0x68, scripted ADC\n"
+      "     --adc-start N --adc-step N --input-low-until S\n",
+      stderr);
+}
+
+std::vector<uint8_t> parsePins(const std::string& s) {
+  std::vector<uint8_t> v;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) v.push_back(uint8_t(atoi(item.c_str())));
+  return v;
+}
+
+uint64_t percentile(std::vector<uint64_t> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  size_t i = size_t(q * double(v.size() - 1) + 0.5);
+  return v[std::min(i, v.size() - 1)];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  firmware::HarnessOptions opt;
+  std::string statsFile, robotFile;
+  bool testBoard = false;
+  uint32_t seed = 1;
+  uint16_t adcStart = 512, adcStep = 0;
+  double inputLowUntilS = 0;
+  for (int i = 1; i < argc; ++i) {
+    std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        fprintf(stderr, "missing value after %s\n", a.c_str());
+        exit(1);
+      }
+      return argv[++i];
+    };
+    if (a == "--elf") opt.elf = next();
+    else if (a == "--board") {
+      if (!firmware::parseBoard(next(), &opt.board)) {
+        fprintf(stderr, "unknown board (mega|uno)\n");
+        return 1;
+      }
+    } else if (a == "--seconds") opt.seconds = atof(next().c_str());
+    else if (a == "--until") opt.until = next();
+    else if (a == "--eeprom") opt.eepromFile = next();
+    else if (a == "--servo-pins") opt.servoPins = parsePins(next());
+    else if (a == "--input-pins") opt.inputPins = parsePins(next());
+    else if (a == "--profile-pins") opt.profilePins = parsePins(next());
+    else if (a == "--send") opt.sendText = next();
+    else if (a == "--send-at") opt.sendAtS = atof(next().c_str());
+    else if (a == "--prefix") opt.uartPrefix = next();
+    else if (a == "--quiet") opt.echoUart = false;
+    else if (a == "--stats") statsFile = next();
+    else if (a == "--pulses-csv") opt.pulsesCsv = next();
+    else if (a == "--tick-us") opt.tickUs = uint32_t(atoi(next().c_str()));
+    else if (a == "--robot") robotFile = next();
+    else if (a == "--seed") seed = uint32_t(atoi(next().c_str()));
+    else if (a == "--test-board") testBoard = true;
+    else if (a == "--adc-start") adcStart = uint16_t(atoi(next().c_str()));
+    else if (a == "--adc-step") adcStep = uint16_t(atoi(next().c_str()));
+    else if (a == "--input-low-until") inputLowUntilS = atof(next().c_str());
+    else if (a == "-h" || a == "--help") {
+      usage();
+      return 0;
+    } else {
+      fprintf(stderr, "unknown option %s\n", a.c_str());
+      usage();
+      return 1;
+    }
+  }
+  if (opt.elf.empty()) {
+    usage();
+    return 1;
+  }
+
+  std::unique_ptr<sim::Board> board;
+  firmware::TestBoard* tb = nullptr;
+  if (testBoard) {
+    tb = new firmware::TestBoard;
+    tb->adcStart = adcStart;
+    tb->adcStep = adcStep;
+    tb->inputLowUntilUs = uint64_t(inputLowUntilS * 1e6);
+    board.reset(tb);
+  } else {
+#ifdef EL_HAVE_ROBOT_BOARD
+    std::string err;
+    board = firmware::makeRobotBoard(robotFile, seed, &err);
+    if (!board) {
+      fprintf(stderr, "harness: %s\n", err.c_str());
+      return 1;
+    }
+#else
+    (void)seed;
+    fprintf(stderr, "harness: built without the virtual robot (extras/sim); use --test-board\n");
+    return 1;
+#endif
+  }
+
+  firmware::AvrHarness h(*board, opt);
+  if (!h.load()) return 1;
+  firmware::RunResult r = h.run();
+
+  fprintf(stderr, "harness: %s, %.3f s simulated in %.2f s wall (%.1f simulated MHz), end: %s\n",
+          firmware::boardName(opt.board), r.simulatedS, r.wallS, r.simulatedMHz(), r.endName());
+  fprintf(stderr, "harness: adc %u conversions; twi %u starts (%u nack), %u writes, %u reads, %u stops\n",
+          r.adcConversions, r.twiStarts, r.twiNacks, r.twiWrites, r.twiReads, r.twiStops);
+  for (const auto& p : r.pulses) {
+    const auto& s = p.second;
+    if (s.count)
+      fprintf(stderr, "harness: servo pin %u: %u pulses, %.2f..%.2f us (last %.2f), period %.1f us, %u stops\n",
+              p.first, s.count, s.minUs, s.maxUs, s.lastUs, s.lastPeriodUs, s.stops);
+    else
+      fprintf(stderr, "harness: servo pin %u: no pulses\n", p.first);
+  }
+  for (const auto& p : r.profiles) {
+    const auto& s = p.second;
+    fprintf(stderr, "harness: profile pin %u: %zu intervals, median %llu cycles, max %llu cycles\n", p.first,
+            s.highCycles.size(), (unsigned long long)percentile(s.highCycles, 0.5),
+            (unsigned long long)percentile(s.highCycles, 1.0));
+  }
+
+  if (!statsFile.empty()) {
+    std::ofstream f(statsFile);
+    f << "board=" << firmware::boardName(opt.board) << "\n"
+      << "end=" << r.endName() << "\n"
+      << "cycles=" << r.cycles << "\n"
+      << "simulated_s=" << r.simulatedS << "\n"
+      << "wall_s=" << r.wallS << "\n"
+      << "simulated_mhz=" << r.simulatedMHz() << "\n"
+      << "uart_lines=" << r.uartLines << "\n"
+      << "adc_conversions=" << r.adcConversions << "\n"
+      << "twi_starts=" << r.twiStarts << "\n"
+      << "twi_nacks=" << r.twiNacks << "\n"
+      << "twi_writes=" << r.twiWrites << "\n"
+      << "twi_reads=" << r.twiReads << "\n"
+      << "twi_stops=" << r.twiStops << "\n"
+      << "twi_busy_cycles=" << r.twiBusyCycles << "\n"
+      << "simavr_errors=" << r.simavrErrors << "\n";
+    f.precision(10);
+    for (const auto& p : r.pulses) {
+      const auto& s = p.second;
+      std::string k = "servo" + std::to_string(p.first) + "_";
+      f << k << "count=" << s.count << "\n"
+        << k << "min_us=" << s.minUs << "\n"
+        << k << "max_us=" << s.maxUs << "\n"
+        << k << "mean_us=" << (s.count ? s.sumUs / s.count : 0) << "\n"
+        << k << "last_us=" << s.lastUs << "\n"
+        << k << "period_us=" << s.lastPeriodUs << "\n"
+        << k << "stops=" << s.stops << "\n";
+      f << k << "widths=";
+      bool first = true;
+      for (const auto& w : s.widthsUs) {
+        f << (first ? "" : " ") << w.first << ":" << w.second;
+        first = false;
+      }
+      f << "\n";
+    }
+    for (const auto& p : r.profiles) {
+      const auto& s = p.second;
+      std::string k = "profile" + std::to_string(p.first) + "_";
+      std::vector<uint64_t> compute(s.highCycles.size());
+      for (size_t i = 0; i < compute.size(); ++i) compute[i] = s.highCycles[i] - s.twiCycles[i];
+      double rateHz = 0;
+      if (s.riseCycles.size() > 1)
+        rateHz = double(s.riseCycles.size() - 1) * 16e6 / double(s.riseCycles.back() - s.riseCycles.front());
+      f << k << "count=" << s.highCycles.size() << "\n"
+        << k << "median_cycles=" << percentile(s.highCycles, 0.5) << "\n"
+        << k << "max_cycles=" << percentile(s.highCycles, 1.0) << "\n"
+        << k << "twi_median_cycles=" << percentile(s.twiCycles, 0.5) << "\n"
+        << k << "twi_max_cycles=" << percentile(s.twiCycles, 1.0) << "\n"
+        << k << "compute_median_cycles=" << percentile(compute, 0.5) << "\n"
+        << k << "compute_max_cycles=" << percentile(compute, 1.0) << "\n"
+        << k << "rate_hz=" << rateHz << "\n";
+    }
+    if (tb) {
+      f << "test_mpu_pwr_mgmt_1=" << int(tb->mpu.regs[0x6B]) << "\n"
+        << "test_mpu_writes=" << tb->mpu.writes << "\n";
+      for (const auto& p : tb->lastPulseUs) f << "test_servo" << int(p.first) << "_last_us=" << p.second << "\n";
+    }
+  }
+
+  if (r.end == firmware::RunResult::End::Crashed) return 2;
+  if (!opt.until.empty() && r.end != firmware::RunResult::End::Marker) return 3;
+  return 0;
+}
