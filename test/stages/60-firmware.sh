@@ -1,0 +1,127 @@
+#!/usr/bin/env bash
+# Firmware-in-the-loop smoke run (extras/firmware): sketches built for the Uno and the Mega with the
+# real Arduino core run on simulated ATmegas (libsimavr). HelloEncoderless prints the library
+# version; HarnessProbe (extras/firmware/sketches) checks every wire of the harness on its test
+# board: TWI (WHO_AM_I with a repeated start, a register write, NACK from an empty address), ADC
+# counts read back exactly, a driven button input, the harness's pulse measurement against
+# cycle-counted pulses, the Servo library's pulses against the commanded widths, servo stop after
+# detach, and EEPROM persisted across two runs. One RESULT line per check.
+set -uo pipefail
+ROOT="${EL_ROOT:?run through test/run}"
+export EL_FIRMWARE_BUILD="$EL_BUILD/firmware"
+B="$EL_FIRMWARE_BUILD/smoke"
+rm -rf "$B"
+mkdir -p "$B"
+RUN="$ROOT/extras/firmware/run"
+
+pass() { echo "RESULT PASS $1"; }
+fail() { echo "RESULT FAIL $1: $2"; }
+# stat FILE KEY -> value of KEY= in a --stats file
+stat() { sed -n "s/^$2=//p" "$1" | head -1; }
+# near VALUE TARGET TOL -> exit 0 if |VALUE - TARGET| <= TOL
+near() { awk -v v="$1" -v t="$2" -v e="$3" 'BEGIN { d = v - t; if (d < 0) d = -d; exit !(v != "" && d <= e) }'; }
+# modal pulse width of a "widths=" histogram ("1299:5 1300:39 ...")
+mode_width() { echo "$1" | tr ' ' '\n' | awk -F: '$2 > n { n = $2; w = $1 } END { print w }'; }
+
+# --- the harness builds -------------------------------------------------------------------------
+if "$RUN" --help-harness >"$B/harness-help.txt" 2>&1; then
+  pass firmware:harness-build
+else
+  tail -20 "$B/harness-help.txt"
+  fail firmware:harness-build "see $EL_FIRMWARE_BUILD/harness/build.log"
+  exit 0
+fi
+
+version="$(sed -n 's/^version=//p' "$ROOT/library.properties")"
+for board in mega uno; do
+  # --- HelloEncoderless prints the version ------------------------------------------------------
+  out="$B/hello-$board"
+  "$RUN" HelloEncoderless --board "$board" --test-board --seconds 3 --until "Encoderless" \
+    --stats "$out.stats" >"$out.uart" 2>"$out.err"
+  rc=$?
+  if [ $rc -eq 0 ] && grep -qx "Encoderless $version" "$out.uart"; then
+    pass "firmware:hello@$board"
+  else
+    sed 's/^/    /' "$out.err" | tail -8
+    fail "firmware:hello@$board" "exit $rc, expected the line 'Encoderless $version', got '$(head -1 "$out.uart")'"
+  fi
+  mhz="$(stat "$out.stats" simulated_mhz)"
+
+  # --- HarnessProbe on the test board, twice with one EEPROM file ------------------------------
+  ee="$B/probe-$board.eeprom"
+  rm -f "$ee"
+  for n in 1 2; do
+    out="$B/probe-$board-$n"
+    "$RUN" HarnessProbe --board "$board" --test-board --quiet-build --seconds 3 --until "probe done" \
+      --adc-start 5 --adc-step 97 --input-pins 2 --input-low-until 0.5 --eeprom "$ee" \
+      --stats "$out.stats" --pulses-csv "$out.pulses.csv" >"$out.uart" 2>"$out.err"
+    echo $? >"$out.rc"
+  done
+  out="$B/probe-$board-1"
+  u="$out.uart" s="$out.stats"
+  rc="$(cat "$out.rc")"
+  if [ "$rc" != 0 ]; then
+    sed 's/^/    /' "$out.err" | tail -8
+    fail "firmware:probe-run@$board" "exit $rc (2 = crashed, 3 = never printed 'probe done')"
+    continue
+  fi
+  pass "firmware:probe-run@$board"
+
+  # TWI: WHO_AM_I through a repeated start, the wake write reached the device, empty address NACKs.
+  if grep -qx "whoami=0x68" "$u" && grep -qx "wake_err=0" "$u" && grep -qx "pwr=0x00" "$u" \
+     && [ "$(stat "$s" test_mpu_pwr_mgmt_1)" = 0 ] && ! grep -qx "empty_err=0" "$u" \
+     && [ "$(stat "$s" twi_nacks)" = 1 ]; then
+    pass "firmware:twi@$board"
+  else
+    fail "firmware:twi@$board" "$(grep -E 'whoami|wake_err|pwr|empty_err' "$u" | tr '\n' ' ')device PWR_MGMT_1=$(stat "$s" test_mpu_pwr_mgmt_1) nacks=$(stat "$s" twi_nacks)"
+  fi
+
+  # ADC: the board answered 5, 102, 199, ... (step 97); the sketch must read exactly those counts.
+  want="$(awk 'BEGIN { for (k = 0; k < 8; ++k) printf "%s%d", (k ? "," : ""), (5 + 97 * k) % 1024 }')"
+  got="$(sed -n 's/^adc=//p' "$u")"
+  if [ "$got" = "$want" ] && [ "$(stat "$s" adc_conversions)" = 8 ]; then
+    pass "firmware:adc@$board"
+  else
+    fail "firmware:adc@$board" "read '$got', board answered '$want' ($(stat "$s" adc_conversions) conversions)"
+  fi
+
+  # Button on pin 2: held low for the first 0.5 s, then released (pull-up reads 1).
+  if grep -qx "button=0" "$u" && grep -qx "button_later=1" "$u"; then
+    pass "firmware:button@$board"
+  else
+    fail "firmware:button@$board" "$(grep button "$u" | tr '\n' ' ')(expected button=0 then button_later=1)"
+  fi
+
+  # Pulse measurement: five pulses of 1234 us + the 5 cycles of the port write, interrupts off.
+  exact="$(awk -F, 'NR > 1 && $2 == 7 && $3 > 1200 && $3 < 1270 { n++; s += $3; if ($3 < lo || !lo) lo = $3; if ($3 > hi) hi = $3 }
+                    END { printf "%d %.4f %.4f %.4f", n, (n ? s / n : 0), lo, hi }' "$out.pulses.csv")"
+  read -r n mean lo hi <<<"$exact"
+  if [ "$n" = 5 ] && near "$lo" 1234.3125 0.1 && near "$hi" 1234.3125 0.1; then
+    pass "firmware:pulse-measure@$board"
+  else
+    fail "firmware:pulse-measure@$board" "$n pulses near 1234 us, $lo..$hi us (expected 5 of 1234.31 us)"
+  fi
+
+  # The Servo library's pulses: commanded 1300 us on pin 7 and 1700 us on pin 6, 20 ms frames.
+  ok=1 why=""
+  for pw in 7:1300 6:1700; do
+    pin="${pw%%:*}" cmd="${pw##*:}"
+    m="$(mode_width "$(stat "$s" "servo${pin}_widths")")"
+    period="$(stat "$s" "servo${pin}_period_us")"
+    stops="$(stat "$s" "servo${pin}_stops")"
+    if ! near "$m" "$cmd" 2 || ! near "$period" 20000 10 || [ "$stops" != 1 ]; then
+      ok=0 why="$why pin $pin: modal width $m us (commanded $cmd), period $period us, stops $stops;"
+    fi
+  done
+  if [ $ok -eq 1 ]; then pass "firmware:servo-pulses@$board"; else fail "firmware:servo-pulses@$board" "$why"; fi
+
+  # EEPROM: the boot counter in byte 0 survives into the second run through the --eeprom file.
+  b1="$(sed -n 's/^boots=//p' "$u")" b2="$(sed -n 's/^boots=//p' "$B/probe-$board-2.uart")"
+  if [ "$b1" = 1 ] && [ "$b2" = 2 ] && [ "$(cat "$B/probe-$board-2.rc")" = 0 ]; then
+    pass "firmware:eeprom-persist@$board"
+  else
+    fail "firmware:eeprom-persist@$board" "boots printed '$b1' then '$b2' (expected 1 then 2)"
+  fi
+  echo "    $board: $mhz simulated MHz (HelloEncoderless)"
+done
+exit 0
