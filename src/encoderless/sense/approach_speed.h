@@ -1,0 +1,178 @@
+// Speed toward (or away from) a wall from distance readings: the least-squares slope of distance
+// against time over a sliding window, with its residual, rejected with a reason when the window
+// has too few valid points or outliers. How the thesis measured real linear speed (step E).
+//
+// Readings are first averaged into bins (100 ms by default: ~2.6 sensor measurements each), so a
+// reader updating every 10 ms costs no more memory than one updating every 40 ms; the window
+// holds up to N bins. Times enter the fit as seconds since the window's first bin (wrap-safe and
+// exact in float), never as raw microsecond stamps (a float has 24 bits: 16 s in µs).
+#ifndef ENCODERLESS_SENSE_APPROACH_SPEED_H
+#define ENCODERLESS_SENSE_APPROACH_SPEED_H
+
+#include <math.h>
+#include <stdint.h>
+
+#include "../core/line_fit.h"
+#include "../core/numeric.h"
+#include "../core/ring_buffer.h"
+#include "../core/status.h"
+#include "../core/timing.h"
+
+namespace encoderless {
+
+/// N: bins kept (9 bytes each on AVR). Window = the bins no older than windowUs, at most N.
+template <uint8_t N = 32>
+class ApproachSpeed {
+  static_assert(N >= 3, "ApproachSpeed: a line and its residual need at least 3 bins");
+
+ public:
+  static constexpr uint32_t kDefaultBinUs = 100000;
+  static constexpr uint32_t kDefaultWindowUs = 3000000;
+  static constexpr uint8_t kDefaultMinPoints = 8;
+
+  /// Bin length, µs (> 0; up to 10 s). Takes effect at the next bin.
+  void setBinUs(uint32_t binUs) { binUs_ = binUs > 0 ? binUs : 1; }
+  /// Window length, µs: older bins are left out of the fit.
+  void setWindowUs(uint32_t windowUs) { windowUs_ = windowUs; }
+  /// Fewest valid bins (>= 3) in the window for an estimate; fewer gives NotEnoughData.
+  void setMinPoints(uint8_t n) { minPoints_ = n < 3 ? 3 : n; }
+  /// Largest allowed |residual| of one bin, cm; beyond it the window is rejected as Outliers.
+  /// Default 3 cm: a few times the noise of a median-filtered, binned reading at 40 cm.
+  void setResidualLimitCm(float cm) { residualLimitCm_ = cm; }
+
+  /// Forget all readings (e.g. when a new run starts).
+  void reset() {
+    bins_.clear();
+    binOpen_ = false;
+    status_ = Status::NotEnoughData;
+    rate_ = rms_ = worst_ = stdErr_ = NAN;
+    validInWindow_ = 0;
+    spanS_ = 0.0f;
+  }
+
+  /// Feed one reading taken at tUs; valid = false for readings a sensor flagged (they still count
+  /// as time passing). Returns true when a bin was closed and the estimate recomputed (O(N) floats).
+  bool add(uint32_t tUs, float distanceCm, bool valid) {
+    bool closed = false;
+    if (binOpen_ && elapsedUs(tUs, binStartUs_) >= binUs_) {
+      closeBin();
+      closed = true;
+    }
+    if (!binOpen_) {
+      binOpen_ = true;
+      binStartUs_ = tUs;
+      binValid_ = 0;
+      binSumCm_ = 0.0f;
+      binSumOffsetUs_ = 0;
+    }
+    if (valid && isFiniteF(distanceCm) && binValid_ < 0xFFu) {
+      ++binValid_;
+      binSumCm_ += distanceCm;
+      binSumOffsetUs_ += elapsedUs(tUs, binStartUs_);
+    }
+    if (closed) evaluate();
+    return closed;
+  }
+
+  /// Ok, NotEnoughData (fewer than minPoints valid bins in the window) or Outliers (a residual
+  /// beyond the limit: something else than a wall at constant speed was seen).
+  Status status() const { return status_; }
+  /// d(distance)/dt, cm/s: negative while approaching. NaN unless status() is Ok.
+  float rangeRateCmPerS() const { return status_ == Status::Ok ? rate_ : NAN; }
+  /// Speed toward the wall, cm/s (= -rangeRateCmPerS()): negative while moving away. NaN unless Ok.
+  float approachSpeedCmPerS() const { return status_ == Status::Ok ? -rate_ : NAN; }
+  /// RMS and largest absolute residual of the last fit, cm, and the slope's standard error, cm/s
+  /// (NaN before the first fit; set also when the window was rejected as Outliers, to show why).
+  float residualRmsCm() const { return rms_; }
+  float worstResidualCm() const { return worst_; }
+  float slopeStdErrCmPerS() const { return stdErr_; }
+  /// Valid bins in the last window and their time span, s.
+  uint8_t validPoints() const { return validInWindow_; }
+  float spanS() const { return spanS_; }
+
+ private:
+  struct Bin {
+    uint32_t tUs;  // mean time of its valid readings
+    float cm;      // mean distance; NaN when it had no valid reading
+  };
+
+  void closeBin() {
+    Bin b;
+    if (binValid_ > 0) {
+      b.tUs = binStartUs_ + binSumOffsetUs_ / binValid_;
+      b.cm = binSumCm_ / float(binValid_);
+    } else {
+      b.tUs = binStartUs_;
+      b.cm = NAN;
+    }
+    bins_.push(b);
+    binOpen_ = false;
+  }
+
+  void evaluate() {
+    const uint8_t n = bins_.size();
+    const uint32_t newestUs = bins_.newest().tUs;
+    // First bin inside the window (bins are in time order).
+    uint8_t first = 0;
+    while (first < n && elapsedUs(newestUs, bins_[first].tUs) > windowUs_) ++first;
+    uint8_t firstValid = first;
+    while (firstValid < n && !isFiniteF(bins_[firstValid].cm)) ++firstValid;
+    LineFit line;
+    float sumX = 0.0f, lastX = 0.0f;
+    for (uint8_t i = firstValid; i < n; ++i) {
+      if (!isFiniteF(bins_[i].cm)) continue;
+      lastX = elapsedS(bins_[i].tUs, bins_[firstValid].tUs);
+      line.add(lastX, bins_[i].cm);
+      sumX += lastX;
+    }
+    validInWindow_ = uint8_t(line.count());
+    spanS_ = lastX;
+    if (validInWindow_ < minPoints_ || !line.valid()) {
+      status_ = Status::NotEnoughData;
+      rate_ = rms_ = worst_ = stdErr_ = NAN;
+      return;
+    }
+    const float meanX = sumX / float(validInWindow_);
+    float worst = 0.0f, sxx = 0.0f;
+    for (uint8_t i = firstValid; i < n; ++i) {
+      if (!isFiniteF(bins_[i].cm)) continue;
+      const float x = elapsedS(bins_[i].tUs, bins_[firstValid].tUs);
+      worst = maxOf(worst, absOf(bins_[i].cm - line.predict(x)));
+      sxx += (x - meanX) * (x - meanX);
+    }
+    rate_ = line.slope();
+    rms_ = line.residualRms();
+    worst_ = worst;
+    const float dof = float(validInWindow_ - 2);
+    stdErr_ = sxx > 0.0f ? sqrtf(rms_ * rms_ * float(validInWindow_) / dof / sxx) : NAN;
+    status_ = worst > residualLimitCm_ ? Status::Outliers : Status::Ok;
+  }
+
+  RingBuffer<Bin, N> bins_;
+  uint32_t binUs_ = kDefaultBinUs;
+  uint32_t windowUs_ = kDefaultWindowUs;
+  float residualLimitCm_ = 3.0f;
+  uint8_t minPoints_ = kDefaultMinPoints;
+  // the open bin
+  bool binOpen_ = false;
+  uint32_t binStartUs_ = 0;
+  uint32_t binSumOffsetUs_ = 0;
+  float binSumCm_ = 0.0f;
+  uint8_t binValid_ = 0;
+  // the last estimate
+  Status status_ = Status::NotEnoughData;
+  float rate_ = NAN, rms_ = NAN, worst_ = NAN, stdErr_ = NAN;
+  float spanS_ = 0.0f;
+  uint8_t validInWindow_ = 0;
+};
+
+template <uint8_t N>
+constexpr uint32_t ApproachSpeed<N>::kDefaultBinUs;
+template <uint8_t N>
+constexpr uint32_t ApproachSpeed<N>::kDefaultWindowUs;
+template <uint8_t N>
+constexpr uint8_t ApproachSpeed<N>::kDefaultMinPoints;
+
+}  // namespace encoderless
+
+#endif  // ENCODERLESS_SENSE_APPROACH_SPEED_H
