@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cxxabi.h>
 #include <fstream>
 #include <iterator>
 
@@ -16,6 +17,7 @@
 #include <avr_twi.h>
 #include <avr_uart.h>
 #include <sim_avr.h>
+#include <sim_core.h>
 #include <sim_cycle_timers.h>
 #include <sim_elf.h>
 #include <sim_io.h>
@@ -89,7 +91,36 @@ AvrHarness::~AvrHarness() {
 long AvrHarness::symbolAddress(const std::string& name) const {
   for (const auto& s : symbolList_)
     if (s.first == name) return s.second;
+  for (const auto& s : symbolList_) {
+    int status = 0;
+    char* d = abi::__cxa_demangle(s.first.c_str(), nullptr, nullptr, &status);
+    std::string dm = (status == 0 && d) ? d : s.first;
+    free(d);
+    if (dm == name || (dm.size() > name.size() && dm.compare(0, name.size(), name) == 0 && dm[name.size()] == '('))
+      return s.second;
+  }
   return -1;
+}
+
+// A function is entered when the PC reaches its first instruction, and has returned once the stack
+// pointer rises above its value at entry (the return address popped). Interrupts taken meanwhile
+// count as part of the call: they are CPU time the call did not get.
+void AvrHarness::checkSymbols() {
+  for (auto& w : symbolWatches_) {
+    if (!w.inside) {
+      if (avr_->pc != w.addr) continue;
+      w.inside = true;
+      w.entrySp = _avr_sp_get(avr_);
+      w.entryCycle = avr_->cycle;
+      w.entryTwi = twiBusyNow();
+    } else if (_avr_sp_get(avr_) > w.entrySp) {
+      w.inside = false;
+      ProfileStats& ps = res_.symbolProfiles[w.name];
+      ps.highCycles.push_back(avr_->cycle - w.entryCycle);
+      ps.twiCycles.push_back(twiBusyNow() - w.entryTwi);
+      ps.riseCycles.push_back(w.entryCycle);
+    }
+  }
 }
 
 uint64_t AvrHarness::usNow() const { return avr_->cycle / (avr_->frequency / 1000000u); }
@@ -208,6 +239,19 @@ bool AvrHarness::load() {
   avr_irq_register_notify(twiIrqs_ + 1, twiCb, this);
   avr_connect_irq(avr_io_getirq(avr_, AVR_IOCTL_TWI_GETIRQ(0), TWI_IRQ_OUTPUT), twiIrqs_ + 1);
   avr_connect_irq(twiIrqs_ + 0, avr_io_getirq(avr_, AVR_IOCTL_TWI_GETIRQ(0), TWI_IRQ_INPUT));
+
+  for (const auto& name : opt_.profileSymbols) {
+    long a = symbolAddress(name);
+    if (a < 0) {
+      fprintf(stderr, "harness: no function '%s' in %s (inlined? see avr-nm -C)\n", name.c_str(), opt_.elf.c_str());
+      return false;
+    }
+    SymbolWatch w;
+    w.name = name;
+    w.addr = uint32_t(a);
+    symbolWatches_.push_back(w);
+    res_.symbolProfiles[name];
+  }
 
   avr_cycle_timer_register_usec(avr_, opt_.tickUs, tickCb, this);
   nextSendUs_ = uint64_t(opt_.sendAtS * 1e6);
@@ -403,6 +447,7 @@ RunResult AvrHarness::run() {
   gSimavrErrors = 0;
   for (;;) {
     int st = avr_run(avr_);
+    if (!symbolWatches_.empty()) checkSymbols();
     if (st == cpu_Crashed) {
       res_.end = RunResult::End::Crashed;
       break;

@@ -30,6 +30,7 @@ struct HarnessOptions {
   std::vector<uint8_t> servoPins{7, 6};  // Arduino pins whose pulses go to Board::servoWrite
   std::vector<uint8_t> inputPins;   // Arduino pins driven from Board::digitalRead every tick
   std::vector<uint8_t> profilePins;  // Arduino pins whose high intervals are timed (cycles)
+  std::vector<std::string> profileSymbols;  // functions timed from entry to return (cycles)
   std::string sendText;             // bytes fed to UART0 RX, one per ms, from simulated time sendAtS
   double sendAtS = 0.0;
   std::string uartPrefix;           // printed before every UART line
@@ -71,6 +72,7 @@ struct RunResult {
   };
   std::vector<Pulse> pulseLog;      // filled only when HarnessOptions::pulsesCsv is set
   std::map<uint8_t, ProfileStats> profiles;
+  std::map<std::string, ProfileStats> symbolProfiles;  // keyed by the name asked for
   double simulatedMHz() const { return wallS > 0 ? cycles / wallS / 1e6 : 0; }
   const char* endName() const;
 };
@@ -87,7 +89,8 @@ class AvrHarness {
   /// Runs until the time limit, the marker line, a crash or the firmware stopping.
   RunResult run();
 
-  /// Address of an ELF symbol (byte address), or -1.
+  /// Byte address of a function in the ELF, by mangled name, demangled name, or demangled name
+  /// without its parameter list ("loop", "Foo::update"); -1 if none.
   long symbolAddress(const std::string& name) const;
   avr_t* avr() { return avr_; }
 
@@ -101,6 +104,15 @@ class AvrHarness {
 
  private:
   struct PinWatch;
+  struct SymbolWatch {
+    std::string name;
+    uint32_t addr = 0;
+    bool inside = false;
+    uint16_t entrySp = 0;
+    uint64_t entryCycle = 0, entryTwi = 0;
+  };
+  void checkSymbols();
+  std::vector<SymbolWatch> symbolWatches_;
   void advanceWorld();
   uint64_t usNow() const;
   void saveEeprom();

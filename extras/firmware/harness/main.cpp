@@ -29,6 +29,7 @@ void usage() {
       "  --servo-pins L,R        pins whose pulses drive the servos (default 7,6)\n"
       "  --input-pins P,...      digital inputs driven from the board (e.g. the button)\n"
       "  --profile-pins P,...    pins whose high intervals are timed in cycles\n"
+      "  --profile-symbol NAME   a function timed from entry to return in cycles (repeatable)\n"
       "  --send TEXT             bytes typed into UART0 (one per ms) from --send-at S\n"
       "  --prefix TEXT           printed before each UART line\n"
       "  --quiet                 do not print UART lines\n"
@@ -55,6 +56,22 @@ uint64_t percentile(std::vector<uint64_t> v, double q) {
   std::sort(v.begin(), v.end());
   size_t i = size_t(q * double(v.size() - 1) + 0.5);
   return v[std::min(i, v.size() - 1)];
+}
+
+void writeProfile(std::ostream& f, const std::string& k, const firmware::ProfileStats& s) {
+  std::vector<uint64_t> compute(s.highCycles.size());
+  for (size_t i = 0; i < compute.size(); ++i) compute[i] = s.highCycles[i] - s.twiCycles[i];
+  double rateHz = 0;
+  if (s.riseCycles.size() > 1)
+    rateHz = double(s.riseCycles.size() - 1) * 16e6 / double(s.riseCycles.back() - s.riseCycles.front());
+  f << k << "count=" << s.highCycles.size() << "\n"
+    << k << "median_cycles=" << percentile(s.highCycles, 0.5) << "\n"
+    << k << "max_cycles=" << percentile(s.highCycles, 1.0) << "\n"
+    << k << "twi_median_cycles=" << percentile(s.twiCycles, 0.5) << "\n"
+    << k << "twi_max_cycles=" << percentile(s.twiCycles, 1.0) << "\n"
+    << k << "compute_median_cycles=" << percentile(compute, 0.5) << "\n"
+    << k << "compute_max_cycles=" << percentile(compute, 1.0) << "\n"
+    << k << "rate_hz=" << rateHz << "\n";
 }
 
 }  // namespace
@@ -87,6 +104,7 @@ int main(int argc, char** argv) {
     else if (a == "--servo-pins") opt.servoPins = parsePins(next());
     else if (a == "--input-pins") opt.inputPins = parsePins(next());
     else if (a == "--profile-pins") opt.profilePins = parsePins(next());
+    else if (a == "--profile-symbol") opt.profileSymbols.push_back(next());
     else if (a == "--send") opt.sendText = next();
     else if (a == "--send-at") opt.sendAtS = atof(next().c_str());
     else if (a == "--prefix") opt.uartPrefix = next();
@@ -159,6 +177,12 @@ int main(int argc, char** argv) {
             s.highCycles.size(), (unsigned long long)percentile(s.highCycles, 0.5),
             (unsigned long long)percentile(s.highCycles, 1.0));
   }
+  for (const auto& p : r.symbolProfiles) {
+    const auto& s = p.second;
+    fprintf(stderr, "harness: %s: %zu calls, median %llu cycles (TWI %llu), max %llu cycles\n", p.first.c_str(),
+            s.highCycles.size(), (unsigned long long)percentile(s.highCycles, 0.5),
+            (unsigned long long)percentile(s.twiCycles, 0.5), (unsigned long long)percentile(s.highCycles, 1.0));
+  }
 
   if (!statsFile.empty()) {
     std::ofstream f(statsFile);
@@ -196,23 +220,8 @@ int main(int argc, char** argv) {
       }
       f << "\n";
     }
-    for (const auto& p : r.profiles) {
-      const auto& s = p.second;
-      std::string k = "profile" + std::to_string(p.first) + "_";
-      std::vector<uint64_t> compute(s.highCycles.size());
-      for (size_t i = 0; i < compute.size(); ++i) compute[i] = s.highCycles[i] - s.twiCycles[i];
-      double rateHz = 0;
-      if (s.riseCycles.size() > 1)
-        rateHz = double(s.riseCycles.size() - 1) * 16e6 / double(s.riseCycles.back() - s.riseCycles.front());
-      f << k << "count=" << s.highCycles.size() << "\n"
-        << k << "median_cycles=" << percentile(s.highCycles, 0.5) << "\n"
-        << k << "max_cycles=" << percentile(s.highCycles, 1.0) << "\n"
-        << k << "twi_median_cycles=" << percentile(s.twiCycles, 0.5) << "\n"
-        << k << "twi_max_cycles=" << percentile(s.twiCycles, 1.0) << "\n"
-        << k << "compute_median_cycles=" << percentile(compute, 0.5) << "\n"
-        << k << "compute_max_cycles=" << percentile(compute, 1.0) << "\n"
-        << k << "rate_hz=" << rateHz << "\n";
-    }
+    for (const auto& p : r.profiles) writeProfile(f, "profile" + std::to_string(p.first) + "_", p.second);
+    for (const auto& p : r.symbolProfiles) writeProfile(f, "symbol_" + p.first + "_", p.second);
     if (tb) {
       f << "test_mpu_pwr_mgmt_1=" << int(tb->mpu.regs[0x6B]) << "\n"
         << "test_mpu_writes=" << tb->mpu.writes << "\n";
