@@ -77,7 +77,7 @@ struct AvrHarness::PinWatch {
   bool sawRise = false;
   bool active = false;               // pulses are arriving (servoWrite sent, servoStop not yet)
   uint64_t riseCycle = 0, lastRiseCycle = 0, lastFallCycle = 0;
-  uint64_t twiAtRise = 0;
+  uint64_t twiAtRise = 0, missingAtRise = 0;
   avr_irq_t* irq = nullptr;
 };
 
@@ -113,11 +113,13 @@ void AvrHarness::checkSymbols() {
       w.entrySp = _avr_sp_get(avr_);
       w.entryCycle = avr_->cycle;
       w.entryTwi = twiBusyNow();
+      w.entryMissing = res_.twiMissingCycles;
     } else if (_avr_sp_get(avr_) > w.entrySp) {
       w.inside = false;
       ProfileStats& ps = res_.symbolProfiles[w.name];
       ps.highCycles.push_back(avr_->cycle - w.entryCycle);
       ps.twiCycles.push_back(twiBusyNow() - w.entryTwi);
+      ps.twiMissingCycles.push_back(res_.twiMissingCycles - w.entryMissing);
       ps.riseCycles.push_back(w.entryCycle);
     }
   }
@@ -307,6 +309,7 @@ void AvrHarness::onPinEdge(uint8_t arduinoPin, uint32_t value) {
     w->riseCycle = c;
     w->sawRise = true;
     w->twiAtRise = twiBusyNow();
+    w->missingAtRise = res_.twiMissingCycles;
     return;
   }
   if (!w->sawRise) return;
@@ -315,6 +318,7 @@ void AvrHarness::onPinEdge(uint8_t arduinoPin, uint32_t value) {
     ProfileStats& ps = res_.profiles[arduinoPin];
     ps.highCycles.push_back(high);
     ps.twiCycles.push_back(twiBusyNow() - w->twiAtRise);
+    ps.twiMissingCycles.push_back(res_.twiMissingCycles - w->missingAtRise);
     ps.riseCycles.push_back(w->riseCycle);
   }
   if (w->servo) {
@@ -339,14 +343,19 @@ void AvrHarness::onTwi(uint32_t msgValue) {
   m.u.v = msgValue;
   uint8_t msg = m.u.twi.msg, addr = m.u.twi.addr, data = m.u.twi.data;
   avr_irq_t* reply = twiIrqs_ + 0;
+  // One SCL period in CPU cycles: F_CPU / SCL = 16 + 2 * TWBR * 4^TWPS (TWBR 0xB8, TWSR 0xB9 on
+  // both MCUs).
+  const uint64_t bitCycles = 16u + 2u * avr_->data[0xB8] * (1u << (2u * (avr_->data[0xB9] & 3u)));
   if (msg & TWI_COND_STOP) {
     ++res_.twiStops;
+    res_.twiMissingCycles += bitCycles;
     if (twiActive_) res_.twiBusyCycles += avr_->cycle - twiStartCycle_;
     twiActive_ = false;
     twiDev_ = nullptr;
   }
   if (msg & TWI_COND_START) {
     ++res_.twiStarts;
+    res_.twiMissingCycles += bitCycles * ((addr & 1) ? 1u : 10u);
     if (!twiActive_) {
       twiActive_ = true;
       twiStartCycle_ = avr_->cycle;

@@ -49,9 +49,13 @@ struct PulseStats {
 };
 
 /// High intervals on one profiling pin, in CPU cycles, with the TWI bus busy time inside each.
+// simavr's TWI takes 9 SCL periods per data byte and per SLA+R, but no time for SLA+W, START or
+// STOP; twiMissingCycles adds those back (9 bits per SLA+W, one per START and STOP) at the bit rate
+// the firmware set (TWBR, TWPS), so a real bus is about highCycles + twiMissingCycles.
 struct ProfileStats {
   std::vector<uint64_t> highCycles;
   std::vector<uint64_t> twiCycles;
+  std::vector<uint64_t> twiMissingCycles;
   std::vector<uint64_t> riseCycles;
 };
 
@@ -62,6 +66,7 @@ struct RunResult {
   uint32_t adcConversions = 0;
   uint32_t twiStarts = 0, twiNacks = 0, twiWrites = 0, twiReads = 0, twiStops = 0;
   uint64_t twiBusyCycles = 0;
+  uint64_t twiMissingCycles = 0;    // see ProfileStats
   uint32_t uartLines = 0;
   uint32_t simavrErrors = 0;
   std::map<uint8_t, PulseStats> pulses;
@@ -109,7 +114,7 @@ class AvrHarness {
     uint32_t addr = 0;
     bool inside = false;
     uint16_t entrySp = 0;
-    uint64_t entryCycle = 0, entryTwi = 0;
+    uint64_t entryCycle = 0, entryTwi = 0, entryMissing = 0;
   };
   void checkSymbols();
   std::vector<SymbolWatch> symbolWatches_;

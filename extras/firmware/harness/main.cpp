@@ -71,6 +71,8 @@ void writeProfile(std::ostream& f, const std::string& k, const firmware::Profile
     << k << "twi_max_cycles=" << percentile(s.twiCycles, 1.0) << "\n"
     << k << "compute_median_cycles=" << percentile(compute, 0.5) << "\n"
     << k << "compute_max_cycles=" << percentile(compute, 1.0) << "\n"
+    << k << "twi_missing_median_cycles=" << percentile(s.twiMissingCycles, 0.5) << "\n"
+    << k << "twi_missing_max_cycles=" << percentile(s.twiMissingCycles, 1.0) << "\n"
     << k << "rate_hz=" << rateHz << "\n";
 }
 
@@ -200,6 +202,7 @@ int main(int argc, char** argv) {
       << "twi_reads=" << r.twiReads << "\n"
       << "twi_stops=" << r.twiStops << "\n"
       << "twi_busy_cycles=" << r.twiBusyCycles << "\n"
+      << "twi_missing_cycles=" << r.twiMissingCycles << "\n"
       << "simavr_errors=" << r.simavrErrors << "\n";
     f.precision(10);
     for (const auto& p : r.pulses) {
