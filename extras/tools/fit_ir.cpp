@@ -35,17 +35,8 @@ int usage() {
   return 2;
 }
 
-/// Largest |error| over the table's points in [kErrLoCm, kErrHiCm]; +inf if the model has no
-/// distance for one of them; NAN when there is no such point.
 float maxError(const SharpIrModel& m, const testsupport::IrCurve& c) {
-  float worst = NAN;
-  for (size_t i = 0; i < c.size(); ++i) {
-    if (c.cm[i] < kErrLoCm || c.cm[i] > kErrHiCm) continue;
-    const float e = sharpErrorCm(m, c.cm[i], c.volts[i]);
-    const float a = isnan(e) ? INFINITY : fabsf(e);
-    worst = isnan(worst) ? a : fmaxf(worst, a);
-  }
-  return worst;
+  return sharpMaxErrorCm(m, c.cm.data(), c.volts.data(), uint16_t(c.size()), kErrLoCm, kErrHiCm);
 }
 
 const char* flagName(Status s) {

@@ -79,6 +79,8 @@ TEST_CASE("each curve's own two-point fit (points nearest 10 and 40 cm) is withi
               << " V cm, C = " << m.cVolts() << " V, max error 10-40 cm = " << err << " cm");
     CHECK(err <= 2.0f);
     CHECK(fabsf(m.kVoltCm() / kSharpDefaultKVoltCm - 1.0f) <= 0.12f);
+    // The library's own error helper (used by fit-ir and the example) agrees with this file's.
+    CHECK(sharpMaxErrorCm(m, c.cm.data(), c.volts.data(), uint16_t(c.size())) == err);
   }
 }
 

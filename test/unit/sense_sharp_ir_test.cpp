@@ -163,6 +163,20 @@ TEST_CASE("nearest-point helpers pick the thesis's calibration points") {
   CHECK(fitSharpTwoPointNearest(same, vs, 2, m) == Status::Ok);  // 25 nearest 10, 26 nearest 40
 }
 
+TEST_CASE("sharpMaxErrorCm: over the range only; no point is NaN, no distance is infinite") {
+  const SharpIrModel m;  // 21.6, 0.16
+  const float cm[] = {5.0f, 10.0f, 20.0f, 40.0f, 60.0f};
+  float v[5];
+  for (int i = 0; i < 5; ++i) v[i] = m.voltsAtCm(cm[i]);
+  v[2] = m.voltsAtCm(21.5f);  // reads 1.5 cm far at 20 cm
+  v[4] = m.voltsAtCm(90.0f);  // 60 cm is outside 10-40: ignored
+  CHECK(sharpMaxErrorCm(m, cm, v, 5) == doctest::Approx(1.5f).epsilon(1e-3));
+  CHECK(sharpMaxErrorCm(m, cm, v, 5, 10.0f, 60.0f) == doctest::Approx(30.0f).epsilon(1e-3));
+  CHECK(isnan(sharpMaxErrorCm(m, cm, v, 5, 70.0f, 80.0f)));
+  v[1] = 0.1f;  // below C: the model has no distance for it
+  CHECK(isinf(sharpMaxErrorCm(m, cm, v, 5)));
+}
+
 TEST_CASE("SharpIr: waits for the sensor to warm up and for a full window") {
   ScriptedAnalog adc;
   adc.raw = rawFor(25.0f);

@@ -93,6 +93,20 @@ inline float sharpErrorCm(const SharpIrModel& model, float distanceCm, float vol
   return model.distanceCmUnchecked(volts) - distanceCm;
 }
 
+/// Largest |sharpErrorCm| over the points with loCm <= d <= hiCm (default: the thesis's 10-40 cm),
+/// cm. INFINITY when the model has no distance for one of them; NaN when no point is in range.
+inline float sharpMaxErrorCm(const SharpIrModel& model, const float* distancesCm, const float* volts,
+                             uint16_t n, float loCm = kSharpFitNearCm, float hiCm = kSharpFitFarCm) {
+  float worst = NAN;
+  for (uint16_t i = 0; i < n; ++i) {
+    if (!(distancesCm[i] >= loCm && distancesCm[i] <= hiCm)) continue;
+    const float e = sharpErrorCm(model, distancesCm[i], volts[i]);
+    const float a = isFiniteF(e) ? absOf(e) : INFINITY;
+    if (isnan(worst) || a > worst) worst = a;
+  }
+  return worst;
+}
+
 }  // namespace encoderless
 
 #endif  // ENCODERLESS_SENSE_SHARP_IR_FIT_H
