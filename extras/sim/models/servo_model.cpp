@@ -1,0 +1,79 @@
+#include "models/servo_model.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sim {
+
+ServoModel::ServoModel(const ServoParams& p, double wheelRadiusCm, double separationCm) : p_(p) {
+  // A measured table's quantisation floor (the gyro's last bit inside the dead band) reads as 0.
+  for (double& v : p_.tableRate)
+    if (std::fabs(v) < p_.tableZeroBelow) v = 0;
+  const double r = p.unitsWheelRadiusCm > 0 ? p.unitsWheelRadiusCm : wheelRadiusCm;
+  const double d = p.unitsSeparationCm > 0 ? p.unitsSeparationCm : separationCm;
+  switch (p.units) {
+    case RateUnits::PivotRadS: toShaft_ = d / r; break;
+    case RateUnits::WheelRadS: toShaft_ = 1.0; break;
+    case RateUnits::RimCmS: toShaft_ = 1.0 / r; break;
+  }
+  frameUs_ = uint64_t(std::llround(p.framePeriodMs * 1000.0));
+  if (frameUs_ == 0) frameUs_ = 1;
+  nextFrameUs_ = uint64_t(std::llround(std::max(0.0, p.framePhaseMs) * 1000.0));
+}
+
+double ServoModel::curveRate(double pulseUs) const {
+  const double q = pulseUs - p_.offsetUs;
+  double r = 0;
+  if (p_.useTable) {
+    const auto& x = p_.tablePulseUs;
+    const auto& y = p_.tableRate;
+    if (x.empty()) return 0;
+    if (q <= x.front()) {
+      r = y.front();
+    } else if (q >= x.back()) {
+      r = y.back();
+    } else {
+      const size_t i = size_t(std::upper_bound(x.begin(), x.end(), q) - x.begin());  // x[i-1] <= q < x[i]
+      const double f = (q - x[i - 1]) / (x[i] - x[i - 1]);
+      r = y[i - 1] + f * (y[i] - y[i - 1]);
+    }
+  } else if (q < p_.deadLowUs) {
+    const double u = p_.deadLowUs - q;
+    r = p_.shape == ServoShape::Tanh ? p_.satLow * std::tanh(p_.slopeLow * u / p_.satLow)
+                                     : std::min(p_.slopeLow * u, p_.satLow);
+  } else if (q > p_.deadHighUs) {
+    const double u = q - p_.deadHighUs;
+    r = -(p_.shape == ServoShape::Tanh ? p_.satHigh * std::tanh(p_.slopeHigh * u / p_.satHigh)
+                                       : std::min(p_.slopeHigh * u, p_.satHigh));
+  }
+  return p_.gain * r;
+}
+
+double ServoModel::steadyWheelRadS(double pulseUs) const { return p_.mount * toShaft_ * curveRate(pulseUs); }
+
+void ServoModel::command(uint16_t pulseUs) {
+  commanded_ = true;
+  cmdUs_ = pulseUs;
+}
+
+void ServoModel::stop() { commanded_ = false; }
+
+void ServoModel::advance(uint64_t nowUs, double dtS) {  // nowUs = the step's start
+  if (nowUs >= nextFrameUs_) {
+    // Every frame that started up to now latches the current command; only the last one matters.
+    const uint64_t n = (nowUs - nextFrameUs_) / frameUs_ + 1;
+    nextFrameUs_ += n * frameUs_;
+    const uint16_t w = commanded_ ? cmdUs_ : 0;
+    if (w != latchedUs_) {
+      latchedUs_ = w;
+      target_ = w ? steadyWheelRadS(w) : 0.0;
+    }
+  }
+  if (dtS != alphaDt_) {
+    alphaDt_ = dtS;
+    alpha_ = p_.lagMs > 0 ? 1.0 - std::exp(-dtS * 1000.0 / p_.lagMs) : 1.0;
+  }
+  rate_ += (target_ - rate_) * alpha_;
+}
+
+}  // namespace sim
