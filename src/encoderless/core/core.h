@@ -1,8 +1,9 @@
-// Everything in core/: status, angles, time, numeric helpers, containers, statistics.
+// Everything in core/: status, angles, time, numeric helpers, containers, statistics, CRCs.
 #ifndef ENCODERLESS_CORE_CORE_H
 #define ENCODERLESS_CORE_CORE_H
 
 #include "angle.h"
+#include "crc.h"
 #include "flash_string.h"
 #include "line_fit.h"
 #include "numeric.h"

@@ -7,9 +7,10 @@
 //   Status read(uint8_t addr7, uint8_t reg, uint8_t* buf, uint8_t len);
 //   Status write(uint8_t addr7, uint8_t reg, const uint8_t* buf, uint8_t len);
 //     One register-addressed transfer; len may exceed the platform buffer (the adapter splits it,
-//     re-sending the register each chunk, which is right for auto-incrementing registers and for
-//     streaming ports such as FIFO_R_W / MEM_R_W). Returns Ok, BusNack, BusTimeout or BusError.
-//     Must never block longer than the adapter's timeout (a few ms).
+//     re-sending the same register each chunk, which is right for streaming ports such as
+//     FIFO_R_W / MEM_R_W; a block of auto-incrementing registers longer than the buffer (32 bytes
+//     on AVR, 31 for writes) must be split by the caller, reg + offset per piece). Returns Ok,
+//     BusNack, BusTimeout or BusError. Must never block longer than the adapter's timeout.
 //
 // Servo output (ServoOutput)
 //   void writeMicroseconds(uint16_t pulseUs);   // start or keep pulsing at this width

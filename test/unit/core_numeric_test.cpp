@@ -1,0 +1,46 @@
+#include <doctest/doctest.h>
+#include <math.h>
+#include <stdint.h>
+
+#include "encoderless/core/numeric.h"
+
+using namespace encoderless;
+
+TEST_CASE("clamp limits to [lo, hi]") {
+  CHECK(clamp(5, 0, 10) == 5);
+  CHECK(clamp(-5, 0, 10) == 0);
+  CHECK(clamp(15, 0, 10) == 10);
+  CHECK(clamp(1.5f, -1.0f, 1.0f) == 1.0f);
+  CHECK(clamp(uint16_t(2100), uint16_t(1000), uint16_t(2000)) == 2000);
+  CHECK(clamp(uint16_t(900), uint16_t(1000), uint16_t(2000)) == 1000);
+  static_assert(clamp(3, 0, 2) == 2, "constexpr");
+}
+
+TEST_CASE("min, max, abs and sign") {
+  CHECK(minOf(3, -4) == -4);
+  CHECK(maxOf(3, -4) == 3);
+  CHECK(minOf(2.5f, 2.25f) == 2.25f);
+  CHECK(absOf(-7) == 7);
+  CHECK(absOf(7.5f) == 7.5f);
+  CHECK(absOf(int32_t(-100000)) == 100000);
+  CHECK(signOf(-0.1f) == -1);
+  CHECK(signOf(0.0f) == 0);
+  CHECK(signOf(42) == 1);
+}
+
+TEST_CASE("isFiniteF rejects NaN and infinities") {
+  CHECK(isFiniteF(0.0f));
+  CHECK(isFiniteF(-3.4e38f));
+  CHECK_FALSE(isFiniteF(NAN));
+  CHECK_FALSE(isFiniteF(INFINITY));
+  CHECK_FALSE(isFiniteF(-INFINITY));
+  volatile float zero = 0.0f;
+  CHECK_FALSE(isFiniteF(zero / zero));
+}
+
+TEST_CASE("lerp") {
+  CHECK(lerp(10.0f, 20.0f, 0.0f) == 10.0f);
+  CHECK(lerp(10.0f, 20.0f, 1.0f) == 20.0f);
+  CHECK(lerp(10.0f, 20.0f, 0.25f) == doctest::Approx(12.5f));
+  CHECK(lerp(-1.0f, 1.0f, 0.5f) == doctest::Approx(0.0f));
+}
