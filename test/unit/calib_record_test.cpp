@@ -81,10 +81,15 @@ TEST_CASE("defaults are the thesis's typical values and are plausible") {
   // A wheel rolling forward turns the robot opposite ways for the left and the right motor.
   CHECK(r.servo[kLeftMotor][kForward].yawSign == -r.servo[kRightMotor][kForward].yawSign);
   // Tyreus–Luyben from Ku, Tu.
-  CHECK(r.pidRule == kTuningRuleTyreusLuyben);
+  CHECK(r.pidRule == uint8_t(TuningRule::TyreusLuybenPid));
   CHECK(r.pidKp == doctest::Approx(r.pidKu / 2.2f));
   CHECK(r.pidKi == doctest::Approx(r.pidKp / (2.2f * r.pidTuS)));
   CHECK(r.pidKd == doctest::Approx(r.pidKp * r.pidTuS / 6.3f));
+  // The same numbers as the control component's Tyreus–Luyben row.
+  const TuningConstants tl = tuningConstants(TuningRule::TyreusLuybenPid);
+  CHECK(r.pidKp == doctest::Approx(tl.kpPerKu * r.pidKu));
+  CHECK(r.pidKi == doctest::Approx(r.pidKp / (tl.tiPerTu * r.pidTuS)));
+  CHECK(r.pidKd == doctest::Approx(r.pidKp * tl.tdPerTu * r.pidTuS));
 }
 
 TEST_CASE("default Ku, Tu and speed points come from the thesis logs") {

@@ -11,6 +11,7 @@
 
 #include "../core/flash_string.h"
 #include "../core/numeric.h"
+#include "../control/tuning_rules.h"
 
 namespace encoderless {
 
@@ -27,16 +28,6 @@ constexpr uint8_t kForward = 0;
 constexpr uint8_t kBackward = 1;
 /// Linear speed points kept per direction.
 constexpr uint8_t kSpeedPointsMax = 4;
-
-/// Which tuning rule turned Ku, Tu into the stored PID gains (CalibrationRecord::pidRule).
-constexpr uint8_t kTuningRuleNone = 0;              ///< gains set by hand / defaults
-constexpr uint8_t kTuningRuleZieglerNichols = 1;    ///< classic PID: 0.6 Ku, Ti = Tu/2, Td = Tu/8
-constexpr uint8_t kTuningRuleThesisZn = 2;          ///< the thesis's ZN row: Ku/1.7, Tu/2, Tu/8
-constexpr uint8_t kTuningRuleTyreusLuyben = 3;      ///< Ku/2.2, Ti = 2.2 Tu, Td = Tu/6.3 (thesis)
-constexpr uint8_t kTuningRuleTyreusLuybenPi = 4;    ///< Ku/3.2, Ti = 2.2 Tu
-constexpr uint8_t kTuningRulePessen = 5;            ///< Pessen integral rule
-constexpr uint8_t kTuningRuleSomeOvershoot = 6;
-constexpr uint8_t kTuningRuleNoOvershoot = 7;
 
 /// Bits of CalibrationRecord::stepsDone: which calibration steps produced the stored values.
 constexpr uint8_t kStepGyro = 0x01;         ///< A: gyro bias at rest
@@ -83,7 +74,7 @@ struct CalibrationRecord {
   float calibrationDurationS;     ///< how long the self-calibration took, s
   uint16_t libraryVersion;        ///< kCalibrationLibraryVersion of the writer
   uint8_t speedPointCount[2];     ///< points used in speed[dir], 0..kSpeedPointsMax
-  uint8_t pidRule;                ///< kTuningRule* that gave pidKp/Ki/Kd from Ku, Tu
+  uint8_t pidRule;                ///< uint8_t(TuningRule) that gave pidKp/Ki/Kd from Ku, Tu
   uint8_t stepsDone;              ///< kStep* bits
   uint8_t reserved[2];            ///< 0; pads to a multiple of 4 (same size on AVR and host)
 
@@ -127,6 +118,13 @@ inline ServoSideCalib makeSide(uint16_t stopUs, uint16_t deadUs, float deadRate,
   return s;
 }
 
+inline SpeedPoint makePoint(float commandRadS, float speedCmS) {
+  SpeedPoint p;
+  p.commandRadS = commandRadS;
+  p.speedCmS = speedCmS;
+  return p;
+}
+
 inline bool sideOk(const ServoSideCalib& s) {
   if (!pulseOk(s.stopPulseUs) || !pulseOk(s.deadZonePulseUs) || !pulseOk(s.topPulseUs)) return false;
   if (!finiteIn(s.deadZoneRateRadS, -20.0f, 20.0f) || !finiteIn(s.topRateRadS, -20.0f, 20.0f)) return false;
@@ -166,17 +164,17 @@ inline CalibrationRecord CalibrationRecord::defaults() {
   r.pidKp = r.pidKu / 2.2f;
   r.pidKi = r.pidKp / (2.2f * r.pidTuS);
   r.pidKd = r.pidKp * r.pidTuS / 6.3f;
-  r.pidRule = kTuningRuleTyreusLuyben;
-  // Thesis lab-table speed log (linear_speed_1), forward and backward.
-  const float cmd[kSpeedPointsMax] = {0.1f, 0.4f, 0.7f, 1.0f};
-  const float fw[kSpeedPointsMax] = {0.87f, 3.66f, 6.17f, 9.28f};
-  const float bw[kSpeedPointsMax] = {1.26f, 4.11f, 6.52f, 9.06f};
-  for (uint8_t i = 0; i < kSpeedPointsMax; ++i) {
-    r.speed[kForward][i].commandRadS = cmd[i];
-    r.speed[kForward][i].speedCmS = fw[i];
-    r.speed[kBackward][i].commandRadS = cmd[i];
-    r.speed[kBackward][i].speedCmS = bw[i];
-  }
+  r.pidRule = uint8_t(TuningRule::TyreusLuybenPid);
+  // Thesis lab-table speed log (linear_speed_1), forward and backward. (Plain assignments, not
+  // a const table: avr-gcc would copy such a table into RAM for the whole run.)
+  r.speed[kForward][0] = detail::makePoint(0.1f, 0.87f);
+  r.speed[kForward][1] = detail::makePoint(0.4f, 3.66f);
+  r.speed[kForward][2] = detail::makePoint(0.7f, 6.17f);
+  r.speed[kForward][3] = detail::makePoint(1.0f, 9.28f);
+  r.speed[kBackward][0] = detail::makePoint(0.1f, 1.26f);
+  r.speed[kBackward][1] = detail::makePoint(0.4f, 4.11f);
+  r.speed[kBackward][2] = detail::makePoint(0.7f, 6.52f);
+  r.speed[kBackward][3] = detail::makePoint(1.0f, 9.06f);
   r.speedPointCount[kForward] = kSpeedPointsMax;
   r.speedPointCount[kBackward] = kSpeedPointsMax;
   r.irKVoltCm = 21.6f;
@@ -206,7 +204,9 @@ inline FlashStr CalibrationRecord::problem() const {
   if (!detail::finiteIn(pidKd, 0.0f, 1000.0f)) return ENCODERLESS_FSTR("pidKd");
   if (!detail::finiteIn(pidKu, 0.0f, 10000.0f)) return ENCODERLESS_FSTR("pidKu");
   if (!detail::finiteIn(pidTuS, 0.0f, 10.0f)) return ENCODERLESS_FSTR("pidTuS");
-  if (pidRule > kTuningRuleNoOvershoot) return ENCODERLESS_FSTR("pidRule");
+  // A rule this library knows: the last TuningRule value (update when control appends one). Not
+  // tuningConstants(), whose table avr-gcc keeps in RAM.
+  if (pidRule > uint8_t(TuningRule::ZieglerNicholsP)) return ENCODERLESS_FSTR("pidRule");
   for (uint8_t d = 0; d < 2; ++d) {
     if (speedPointCount[d] < 1 || speedPointCount[d] > kSpeedPointsMax)
       return ENCODERLESS_FSTR("speedPointCount");
