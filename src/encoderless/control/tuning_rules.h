@@ -5,6 +5,10 @@
 #define ENCODERLESS_CONTROL_TUNING_RULES_H
 
 #include <stdint.h>
+#include <string.h>
+#if defined(__AVR__)
+#include <avr/pgmspace.h>
+#endif
 
 #include "../core/flash_string.h"
 #include "../core/numeric.h"
@@ -34,21 +38,38 @@ struct TuningConstants {
   float tdPerTu;
 };
 
-/// The row for a rule (all zero for None or an unknown value).
+/// The row for a rule (all zero for None or an unknown value). The table lives in flash on AVR
+/// (a switch would become a lookup table in RAM).
 inline TuningConstants tuningConstants(TuningRule rule) {
-  switch (rule) {
-    case TuningRule::ZieglerNicholsPid: return {0.6f, 0.5f, 0.125f};
-    case TuningRule::ThesisZieglerNichols: return {1.0f / 1.7f, 0.5f, 0.125f};
-    case TuningRule::TyreusLuybenPid: return {1.0f / 2.2f, 2.2f, 1.0f / 6.3f};
-    case TuningRule::TyreusLuybenPi: return {1.0f / 3.2f, 2.2f, 0.0f};
-    case TuningRule::PessenIntegral: return {0.7f, 0.4f, 0.15f};
-    case TuningRule::SomeOvershoot: return {0.33f, 0.5f, 0.33f};
-    case TuningRule::NoOvershoot: return {0.2f, 0.5f, 0.33f};
-    case TuningRule::ZieglerNicholsPi: return {0.45f, 1.0f / 1.2f, 0.0f};
-    case TuningRule::ZieglerNicholsP: return {0.5f, 0.0f, 0.0f};
-    case TuningRule::None: break;
-  }
-  return {0.0f, 0.0f, 0.0f};
+  // Rows in enum order from ZieglerNicholsPid (1) to ZieglerNicholsP (9).
+  static const float kRows[9][3]
+#if defined(__AVR__)
+      PROGMEM
+#endif
+      = {
+          {0.6f, 0.5f, 0.125f},                // ZieglerNicholsPid
+          {1.0f / 1.7f, 0.5f, 0.125f},         // ThesisZieglerNichols
+          {1.0f / 2.2f, 2.2f, 1.0f / 6.3f},    // TyreusLuybenPid
+          {1.0f / 3.2f, 2.2f, 0.0f},           // TyreusLuybenPi
+          {0.7f, 0.4f, 0.15f},                 // PessenIntegral
+          {0.33f, 0.5f, 0.33f},                // SomeOvershoot
+          {0.2f, 0.5f, 0.33f},                 // NoOvershoot
+          {0.45f, 1.0f / 1.2f, 0.0f},          // ZieglerNicholsPi
+          {0.5f, 0.0f, 0.0f},                  // ZieglerNicholsP
+      };
+  TuningConstants c = {0.0f, 0.0f, 0.0f};
+  const uint8_t i = uint8_t(rule);
+  if (i == 0 || i > 9) return c;
+  float row[3];
+#if defined(__AVR__)
+  memcpy_P(row, kRows[i - 1], sizeof row);
+#else
+  memcpy(row, kRows[i - 1], sizeof row);
+#endif
+  c.kpPerKu = row[0];
+  c.tiPerTu = row[1];
+  c.tdPerTu = row[2];
+  return c;
 }
 
 /// Readable rule name (flash on AVR).
