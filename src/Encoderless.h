@@ -15,6 +15,8 @@
 
 // Components: one line each, in dependency order.
 #include "encoderless/core/core.h"
+#include "encoderless/calib/calibration_record.h"
+#include "encoderless/calib/calibration_store.h"
 
 // Arduino adapters, only on an Arduino build (the host tests and the simulator use fakes or models
 // instead). The __has_include guard keeps the tree building before the adapters exist; avr-gcc 5.4

@@ -17,8 +17,12 @@ namespace encoderless {
 
 /// Format of CalibrationRecord; the store refuses other versions. Bump on any layout change.
 constexpr uint8_t kCalibrationFormatVersion = 1;
-/// Library version written into each record, major*10000 + minor*100 + patch (0.1.0).
+/// Library version written into each record, major*10000 + minor*100 + patch (0.1.0), the
+/// encoding of ENCODERLESS_VERSION in Encoderless.h (checked below when included through it).
 constexpr uint16_t kCalibrationLibraryVersion = 100;
+#if defined(ENCODERLESS_VERSION)
+static_assert(kCalibrationLibraryVersion == ENCODERLESS_VERSION, "update kCalibrationLibraryVersion");
+#endif
 
 /// Motor index into CalibrationRecord::servo.
 constexpr uint8_t kLeftMotor = 0;
