@@ -110,6 +110,8 @@ class CalibrationStore {
   /// Stores rec in the slot not holding the newest record, with sequence + 1. Returns Ok;
   /// WriteFailed (a write was refused: the previous record is still the one load() returns);
   /// VerifyFailed (read-back differed: not committed, previous record kept); InvalidArgument.
+  /// Blocks on the storage writes: on AVR ~3.4 ms per changed byte (first save ~0.6 s, a
+  /// recalibration that changes 20 bytes ~70 ms); call it while the robot stands still.
   Status save(const Record& rec, CalibrationSlotInfo* info = nullptr) {
     setInfo(info, kCalibrationNoSlot, SlotHeader());
     if (!fits()) return Status::InvalidArgument;
