@@ -1,0 +1,180 @@
+// The planner against a toy plant: wheels that deliver what the mixer asks after a first-order lag,
+// on exact kinematics. The physical robot is tested in test/behaviour/motion_*_test.cpp.
+#include "doctest_el.h"
+#include <initializer_list>
+#include <math.h>
+
+#include "encoderless/motion/motion.h"
+
+using namespace encoderless;
+
+namespace {
+
+// Motors + plant: forward wheel rate (rad/s) -> cm/s by `cmPerRad`, yaw rate as asked (limited),
+// both through a first-order lag; integrates the pose exactly.
+struct ToyRobot {
+  float cmPerRad = 9.0f;
+  float maxYawDps = 120.0f;
+  float lagS = 0.08f;
+  bool wheelsBlocked = false;
+  float cmdSpeed = 0, cmdYaw = 0, speed = 0, yawRate = 0;
+  double x = 0, y = 0, yawDeg = 0, pathCm = 0;
+  int stops = 0;
+
+  MixResult drive(float forwardRadS, float yawRateDps) {
+    MixResult m = {0, 0, forwardRadS, yawRateDps, 1.0f, false, false, true};
+    if (yawRateDps > maxYawDps) m.yawRateDps = maxYawDps, m.yawSaturated = true;
+    if (yawRateDps < -maxYawDps) m.yawRateDps = -maxYawDps, m.yawSaturated = true;
+    cmdSpeed = forwardRadS * cmPerRad;
+    cmdYaw = m.yawRateDps;
+    return m;
+  }
+  void stop() {
+    cmdSpeed = 0;
+    cmdYaw = 0;
+    ++stops;
+  }
+  float maxYawRateDps() const { return maxYawDps; }
+  void step(double dt) {
+    const double a = dt / (lagS + dt);
+    speed += float((cmdSpeed - speed) * a);
+    yawRate += float((cmdYaw - yawRate) * a);
+    if (wheelsBlocked) speed = yawRate = 0;
+    yawDeg += yawRate * dt;
+    const double h = yawDeg * 3.14159265358979 / 180.0;
+    x += speed * cos(h) * dt;
+    y += speed * sin(h) * dt;
+    pathCm += fabs(speed) * dt;
+  }
+};
+
+struct Rig {
+  ToyRobot robot;
+  MotionPlanner<ToyRobot> planner{robot};
+  uint32_t now = 1000;
+  Rig() {
+    planner.setSpeedModel(SpeedModel::ideal(robot.cmPerRad));
+    planner.setHeadingGains(PidGains{6.0f, 2.0f, 0.2f});
+    planner.begin(now, 0.0f);
+  }
+  // Run until idle or `maxS` simulated seconds; returns the planner's final status.
+  Status run(double maxS, uint32_t stepUs = 5000) {
+    Status s = Status::Busy;
+    for (double t = 0; t < maxS; t += stepUs * 1e-6) {
+      robot.step(stepUs * 1e-6);
+      now += stepUs;
+      s = planner.update(now, float(robot.yawDeg));
+      if (s != Status::Busy) break;
+    }
+    // let the wheels spin down after the last stop
+    for (int i = 0; i < 200; ++i) robot.step(0.005);
+    return s;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("speed model interpolates through the origin and inverts") {
+  SpeedModel m;
+  CHECK_FALSE(m.valid());
+  CHECK(m.addPoint(false, 0.7f, 6.2f) == Status::Ok);
+  CHECK(m.addPoint(false, 0.2f, 1.9f) == Status::Ok);  // out of order is fine
+  CHECK(m.addPoint(true, 0.5f, 5.0f) == Status::Ok);
+  CHECK(m.addPoint(true, -1.0f, 5.0f) == Status::InvalidArgument);
+  REQUIRE(m.valid());
+  CHECK(m.speedCmS(0.1f) == doctest::Approx(0.95f));            // origin to first point
+  CHECK(m.speedCmS(0.45f) == doctest::Approx(1.9f + 4.3f / 2));  // between points
+  CHECK(m.speedCmS(1.2f) == doctest::Approx(6.2f + 4.3f));       // last slope continues
+  CHECK(m.speedCmS(-0.25f) == doctest::Approx(-2.5f));           // backward table
+  for (float v : {0.5f, 3.0f, 6.0f, -4.0f}) CHECK(m.speedCmS(m.commandRadS(v)) == doctest::Approx(v));
+}
+
+TEST_CASE("a straight line ends at its length, ramps included, and holds the heading") {
+  for (float cm : {5.0f, 30.0f, -20.0f}) {
+    Rig r;
+    REQUIRE(r.planner.straight(cm, 5.0f) == Status::Ok);
+    CHECK(r.run(30) == Status::Ok);
+    CHECK(r.planner.isDone());
+    CHECK(r.robot.x == doctest::Approx(cm).epsilon(0.02));
+    CHECK(fabs(r.robot.y) < 0.05);
+  }
+}
+
+TEST_CASE("turns are absolute: four 90 degree turns end at 360 and a square closes") {
+  Rig r;
+  REQUIRE(r.planner.square(30.0f, 5.0f) == Status::Ok);
+  CHECK(r.planner.queued() == 8);
+  CHECK(r.run(120) == Status::Ok);
+  CHECK(r.robot.yawDeg == doctest::Approx(360.0).epsilon(0.005));
+  CHECK(hypot(r.robot.x, r.robot.y) < 1.0);
+  CHECK(r.planner.targetHeadingDeg() == doctest::Approx(360.0f));
+}
+
+TEST_CASE("a circle is one 360 degree arc over pi*D") {
+  Rig r;
+  REQUIRE(r.planner.circle(30.0f, 5.0f) == Status::Ok);
+  double maxY = 0;
+  Status s = Status::Busy;
+  for (int i = 0; i < 20000 && s == Status::Busy; ++i) {
+    r.robot.step(0.005);
+    r.now += 5000;
+    s = r.planner.update(r.now, float(r.robot.yawDeg));
+    if (r.robot.y > maxY) maxY = r.robot.y;
+  }
+  CHECK(s == Status::Ok);
+  CHECK(maxY == doctest::Approx(30.0).epsilon(0.03));  // the far side of the circle
+  CHECK(r.robot.pathCm == doctest::Approx(3.14159 * 30).epsilon(0.02));
+}
+
+TEST_CASE("a turn that cannot rotate ends as Stalled, quickly, with the motors stopped") {
+  Rig r;
+  r.robot.wheelsBlocked = true;
+  REQUIRE(r.planner.turn(90.0f) == Status::Ok);
+  REQUIRE(r.planner.straight(10.0f) == Status::Ok);
+  const uint32_t t0 = r.now;
+  CHECK(r.run(30) == Status::Stalled);
+  CHECK(elapsedS(r.now, t0) < 2.0f);
+  CHECK(r.planner.isDone());  // the rest of the queue is dropped
+  CHECK(r.robot.cmdSpeed == 0.0f);
+  CHECK(r.planner.status() == Status::Stalled);
+  // a new command clears the failure
+  CHECK(r.planner.turn(0.0f) == Status::Ok);
+  r.robot.wheelsBlocked = false;
+  CHECK(r.run(10) == Status::Ok);
+}
+
+TEST_CASE("a segment that cannot progress times out instead of hanging") {
+  Rig r;
+  r.planner.setSpeedModel(SpeedModel());  // no speed model: the distance never grows
+  REQUIRE(r.planner.straight(10.0f, 5.0f) == Status::Ok);
+  const uint32_t t0 = r.now;
+  CHECK(r.run(60) == Status::Timeout);
+  const float expected = 2.0f * (10.0f / 5.0f + 5.0f / 10.0f) + 3.0f;
+  CHECK(elapsedS(r.now, t0) == doctest::Approx(expected).epsilon(0.02));
+}
+
+TEST_CASE("drive runs until stop, and the queue refuses overflow") {
+  Rig r;
+  REQUIRE(r.planner.drive(4.0f, 10.0f) == Status::Ok);
+  for (int i = 0; i < 400; ++i) {
+    r.robot.step(0.005);
+    r.now += 5000;
+    CHECK(r.planner.update(r.now, float(r.robot.yawDeg)) == Status::Busy);
+  }
+  CHECK(r.robot.yawDeg == doctest::Approx(20.0).epsilon(0.1));
+  r.planner.stop();
+  CHECK(r.planner.isDone());
+  CHECK(r.planner.update(r.now + 5000, float(r.robot.yawDeg)) == Status::Ok);
+  for (uint8_t i = 0; i < MotionPlanner<ToyRobot>::kQueueSize; ++i) CHECK(r.planner.turn(1.0f) == Status::Ok);
+  CHECK(r.planner.turn(1.0f) == Status::QueueFull);
+  CHECK(r.planner.straight(NAN) == Status::InvalidArgument);
+}
+
+TEST_CASE("time wraps harmlessly mid-motion") {
+  Rig r;
+  r.now = 0xFFFFFFFFu - 2000000u;  // 2 s before the micros() wrap
+  r.planner.begin(r.now, 0.0f);
+  REQUIRE(r.planner.straight(20.0f, 5.0f) == Status::Ok);
+  CHECK(r.run(30) == Status::Ok);
+  CHECK(r.robot.x == doctest::Approx(20.0).epsilon(0.02));
+}
