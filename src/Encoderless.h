@@ -15,8 +15,17 @@
 
 // Components: one line each, in dependency order.
 #include "encoderless/core/core.h"
+#include "encoderless/imu/imu.h"
+#include "encoderless/motor/motor.h"
+#include "encoderless/control/pid.h"
+#include "encoderless/control/relay_autotuner.h"
+#include "encoderless/control/tuning_rules.h"
+#include "encoderless/control/ultimate_gain_search.h"
+#include "encoderless/sense/sense.h"
+#include "encoderless/motion/motion.h"
 #include "encoderless/calib/calibration_record.h"
 #include "encoderless/calib/calibration_store.h"
+#include "encoderless/robot.h"
 
 // Arduino adapters, only on an Arduino build (the host tests and the simulator use fakes or models
 // instead). The __has_include guard keeps the tree building before the adapters exist; avr-gcc 5.4
@@ -25,9 +34,11 @@
 #if defined(__has_include)
 #if __has_include("encoderless/arduino/arduino.h")
 #include "encoderless/arduino/arduino.h"
+#include "encoderless/arduino/arduino_robot.h"
 #endif
 #else
 #include "encoderless/arduino/arduino.h"
+#include "encoderless/arduino/arduino_robot.h"
 #endif
 #endif
 

@@ -44,7 +44,7 @@ struct PlannerConfig {
 template <class Motors>
 class MotionPlanner {
  public:
-  static const uint8_t kQueueSize = 10;
+  static const uint8_t kQueueSize = 8;  // a square is 8 segments
 
   explicit MotionPlanner(Motors& motors) : motors_(motors) {}
 

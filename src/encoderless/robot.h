@@ -1,0 +1,101 @@
+// A whole encoderless robot in one object: the MPU6050 gyro, the two servos behind their learned
+// maps, the Sharp IR ranger and the motion planner, wired the way every sketch wires them. Plain
+// C++ templated on the hardware seams (core/seams.h): arduino/arduino_robot.h binds it to Wire,
+// Servo and analogRead; the tests and the simulator bind it to fakes and models. The parts stay
+// public members, so a sketch can still talk to each of them directly.
+#ifndef ENCODERLESS_ROBOT_H
+#define ENCODERLESS_ROBOT_H
+
+#include <stdint.h>
+
+#include "calib/calibration_record.h"
+#include "control/pid.h"
+#include "core/status.h"
+#include "imu/mpu6050.h"
+#include "motion/planner.h"
+#include "motor/mixer.h"
+#include "motor/servo_map.h"
+#include "sense/sharp_ir.h"
+
+namespace encoderless {
+
+/// The servo map of one motor from its two calibrated sides (the thesis's line from the dead-zone
+/// edge to the top of the linear region, per direction). Invalid map if the sides are unusable.
+inline ServoMap servoMapFromCalibration(const ServoSideCalib& a, const ServoSideCalib& b) {
+  const ServoDirection da = ServoMap::lineThrough(a.deadZonePulseUs, a.deadZoneRateRadS, a.topPulseUs, a.topRateRadS);
+  const ServoDirection db = ServoMap::lineThrough(b.deadZonePulseUs, b.deadZoneRateRadS, b.topPulseUs, b.topRateRadS);
+  ServoMap m;
+  if (da.topRateRadS > 0.0f) m.set(da, db);
+  else m.set(db, da);
+  return m;
+}
+
+/// The planner's speed model from the calibrated points (forward and backward).
+inline SpeedModel speedModelFromCalibration(const CalibrationRecord& r) {
+  SpeedModel m;
+  for (uint8_t d = 0; d < 2; ++d)
+    for (uint8_t i = 0; i < r.speedPointCount[d] && i < kSpeedPointsMax; ++i)
+      m.addPoint(d == kBackward, r.speed[d][i].commandRadS, r.speed[d][i].speedCmS);
+  return m;
+}
+
+template <class Bus, class LeftServo, class RightServo, class Analog>
+class Robot {
+ public:
+  typedef Mixer<LeftServo, RightServo> Motors;
+
+  /// The parts use the seams given here; nothing is touched until begin().
+  Robot(Bus& bus, LeftServo& left, RightServo& right, Analog& irInput, uint8_t imuAddress = 0x68)
+      : imu(bus, imuAddress), motors(left, right), ir(irInput), motion(motors), left_(left), right_(right) {}
+
+  /// Start the gyro (raw-gyro mode), the IR ranger and the planner. Returns the gyro's status
+  /// (NoDevice, WrongDevice, a bus status...); the robot must not move unless it is Ok.
+  Status begin(uint32_t nowUs) {
+    motors.stop();
+    const Status s = imu.begin(nowUs);
+    ir.begin(nowUs);
+    motion.begin(nowUs, imu.yawDeg());
+    return s;
+  }
+
+  /// Use a calibration: servo maps, yaw PID gains, speed model, IR constants, gyro bias and scale.
+  /// Returns InvalidArgument (and changes nothing) if the record is not plausible.
+  Status apply(const CalibrationRecord& r) {
+    if (!r.isPlausible()) return Status::InvalidArgument;
+    motors.setMaps(servoMapFromCalibration(r.servo[kLeftMotor][kForward], r.servo[kLeftMotor][kBackward]),
+                   servoMapFromCalibration(r.servo[kRightMotor][kForward], r.servo[kRightMotor][kBackward]));
+    motion.setHeadingGains(PidGains{r.pidKp, r.pidKi, r.pidKd});
+    motion.setSpeedModel(speedModelFromCalibration(r));
+    ir.setModel(SharpIrModel(r.irKVoltCm, r.irCVolt));
+    imu.setBiasDps(r.gyroBiasDps);
+    imu.setScaleCorrection(r.gyroScale);
+    return Status::Ok;
+  }
+
+  /// Call every loop: reads the gyro FIFO and the IR ranger, advances the planner. While nothing
+  /// moves the gyro bias is refreshed (zero-velocity update). Returns the planner's status
+  /// (Busy while moving, Ok when idle, Timeout/Stalled after a failed motion). Blocks on nothing.
+  Status update(uint32_t nowUs) {
+    imu.setStationary(motion.isDone());
+    imu.update(nowUs);
+    ir.update(nowUs);
+    return motion.update(nowUs, imu.yawDeg());
+  }
+
+  float yawDeg() const { return imu.yawDeg(); }
+  LeftServo& leftServo() { return left_; }
+  RightServo& rightServo() { return right_; }
+
+  Mpu6050<Bus> imu;
+  Motors motors;
+  SharpIr<Analog> ir;
+  MotionPlanner<Motors> motion;
+
+ private:
+  LeftServo& left_;
+  RightServo& right_;
+};
+
+}  // namespace encoderless
+
+#endif  // ENCODERLESS_ROBOT_H
