@@ -45,6 +45,20 @@ for name in "${examples[@]:1}"; do
   for board in $BOARDS; do echo "$name $board"; done
 done | xargs -r -P "$JOBS" -n 2 bash -c 'build_one "$@"' _
 
+# Our Servo library on its own with -Werror (examples reach it only when they include Servo.h).
+ARD=/usr/share/arduino/hardware/arduino/avr
+for target in "uno atmega328p standard ARDUINO_AVR_UNO" "mega atmega2560 mega ARDUINO_AVR_MEGA2560"; do
+  set -- $target
+  if avr-g++ -std=gnu++11 -Os -mmcu="$2" -Wall -Wextra -Werror -DF_CPU=16000000L -DARDUINO=10819 \
+    -DARDUINO_ARCH_AVR -D"$4" -DDECIMAL_DIG=__DECIMAL_DIG__ -I"$ARD/cores/arduino" -I"$ARD/variants/$3" \
+    -c "$ROOT/extras/libraries/Servo/src/Servo.cpp" -o "$B/servo-$1.o" >"$B/servo-$1.log" 2>&1; then
+    echo "RESULT PASS servo-library@$1"
+  else
+    sed "s|$ROOT/||g" "$B/servo-$1.log" | grep -E 'error|warning' | head -8 | sed 's/^/    /'
+    echo "RESULT FAIL servo-library@$1: extras/libraries/Servo/src/Servo.cpp does not compile with -Werror"
+  fi
+done
+
 csv="$EL_BUILD/sizes.csv"
 echo "example,board,flash_bytes,ram_bytes" >"$csv"
 table=""
