@@ -28,18 +28,10 @@
 #include "encoderless/robot.h"
 
 // Arduino adapters, only on an Arduino build (the host tests and the simulator use fakes or models
-// instead). The __has_include guard keeps the tree building before the adapters exist; avr-gcc 5.4
-// supports it.
+// instead).
 #if defined(ARDUINO)
-#if defined(__has_include)
-#if __has_include("encoderless/arduino/arduino.h")
 #include "encoderless/arduino/arduino.h"
 #include "encoderless/arduino/arduino_robot.h"
-#endif
-#else
-#include "encoderless/arduino/arduino.h"
-#include "encoderless/arduino/arduino_robot.h"
-#endif
 #endif
 
 namespace encoderless {
