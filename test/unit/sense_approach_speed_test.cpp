@@ -6,6 +6,9 @@
 #include <doctest/doctest.h>
 #include <math.h>
 
+#include <cmath>
+#include <initializer_list>
+
 #include "encoderless/sense/approach_speed.h"
 
 using namespace encoderless;
@@ -120,10 +123,28 @@ TEST_CASE("an outlier in the window rejects it, with the residual that says why"
   CHECK(a.approachSpeedCmPerS() == doctest::Approx(4.0f).epsilon(1e-3));
   // A looser limit accepts the same window (and a biased slope).
   ApproachSpeed<> loose;
-  loose.setResidualLimitCm(50.0f);
+  loose.setResidualLimit(50.0f);
   for (uint32_t e = 0; e <= 3000000; e += 10000)
     loose.add(e, 40.0f - 4.0f * float(e) * 1e-6f + ((e >= 1500000 && e < 1600000) ? 20.0f : 0.0f), true);
   CHECK(loose.status() == Status::Ok);
+}
+
+TEST_CASE("the residual limit grows with distance like the Sharp's noise") {
+  ApproachSpeed<> a;
+  CHECK(a.residualLimitCm(0.0f) == doctest::Approx(2.0f));
+  CHECK(a.residualLimitCm(30.0f) == doctest::Approx(4.0f));
+  CHECK(a.residualLimitCm(40.0f) == doctest::Approx(2.0f * (1.0f + 16.0f / 9.0f)));
+  // The same 3 cm jump is an outlier at 12 cm and noise-sized at 40 cm.
+  for (float base : {12.0f, 40.0f}) {
+    CAPTURE(base);
+    ApproachSpeed<> b;
+    for (uint32_t e = 0; e <= 3000000; e += 10000) {
+      float d = base + 3.0f - 1.0f * float(e) * 1e-6f;  // 1 cm/s, ending at `base`
+      if (e >= 2000000 && e < 2100000) d += 3.0f;
+      b.add(e, d, true);
+    }
+    CHECK(b.status() == (base < 20.0f ? Status::Outliers : Status::Ok));
+  }
 }
 
 TEST_CASE("a gap in the readings: old bins fall out of the window, reset forgets everything") {
@@ -149,4 +170,55 @@ TEST_CASE("a small N keeps at most N bins") {
   CHECK(a.validPoints() == 8);
   CHECK(a.spanS() == doctest::Approx(0.7f).epsilon(0.05));
   CHECK(a.approachSpeedCmPerS() == doctest::Approx(5.0f).epsilon(1e-3));
+}
+
+TEST_CASE("stretch: readings admitted by time, not by value, so the noisy far edge does not bias") {
+  // 50 runs at 5 cm/s from 45 to 5 cm with +-2 cm uniform noise: once with the stretch 12-38 cm,
+  // once with the tempting per-reading rule "valid if 12 < d < 38" (which keeps, near each edge,
+  // only the readings whose noise points inward, and flattens the line).
+  double sumStretch = 0, sumCut = 0;
+  const int runs = 50;
+  for (int k = 0; k < runs; ++k) {
+    Lcg n;
+    n.s = 1000u + uint32_t(k);
+    ApproachSpeed<64> stretch, cut;
+    for (ApproachSpeed<64>* a : {&stretch, &cut}) {
+      a->setWindowUs(10000000);
+    }
+    stretch.setStretch(12.0f, 38.0f, WallMotion::Toward);
+    for (uint32_t e = 0; e <= 8000000; e += 10000) {
+      const float d = 45.0f - 5.0f * float(e) * 1e-6f + 2.0f * n.next();
+      stretch.add(e, d, true);
+      cut.add(e, d, d > 12.0f && d < 38.0f);
+    }
+    REQUIRE(stretch.status() == Status::Ok);
+    REQUIRE(cut.status() == Status::Ok);
+    CHECK(stretch.stretchDone());
+    sumStretch += stretch.approachSpeedCmPerS() - 5.0f;
+    sumCut += cut.approachSpeedCmPerS() - 5.0f;
+  }
+  const double biasStretch = 100.0 * sumStretch / runs / 5.0, biasCut = 100.0 * sumCut / runs / 5.0;
+  MESSAGE("mean error over " << runs << " runs: stretch " << biasStretch << " %, per-reading cut " << biasCut << " %");
+  CHECK(std::fabs(biasStretch) < 0.5);
+  CHECK(biasCut < -1.0);
+}
+
+TEST_CASE("stretch: the estimate freezes when the run leaves it; Away works the same way") {
+  ApproachSpeed<64> a;
+  a.setWindowUs(10000000);
+  a.setStretch(12.0f, 38.0f, WallMotion::Away);
+  CHECK_FALSE(a.inStretch());
+  for (uint32_t e = 0; e <= 12000000; e += 10000) {
+    a.add(e, 5.0f + 4.0f * float(e) * 1e-6f, true);  // 5 -> 53 cm at 4 cm/s
+    if (e == 3000000) CHECK(a.inStretch());          // at 17 cm
+  }
+  CHECK(a.stretchDone());
+  REQUIRE(a.status() == Status::Ok);
+  CHECK(a.approachSpeedCmPerS() == doctest::Approx(-4.0f).epsilon(1e-3));
+  // The window holds the stretch only: 12 to 38 cm is 6.5 s.
+  CHECK(a.spanS() == doctest::Approx(6.4f).epsilon(0.02));
+  CHECK_FALSE(a.add(12010000, 60.0f, true));  // frozen
+  a.reset();
+  CHECK_FALSE(a.stretchDone());
+  CHECK(a.status() == Status::NotEnoughData);
 }

@@ -6,6 +6,12 @@
 // reader updating every 10 ms costs no more memory than one updating every 40 ms; the window
 // holds up to N bins. Times enter the fit as seconds since the window's first bin (wrap-safe and
 // exact in float), never as raw microsecond stamps (a float has 24 bits: 16 s in µs).
+//
+// Pitfall (measured in the virtual robot): do not drop readings by their value near the noisy far
+// end of a run (e.g. "valid only if < 40 cm"). Noise at 40 cm is ~2 cm per reading; keeping only
+// those that read short pulls the far end of the line toward the wall and the slope down (-4 to
+// -7 % at 5-10 cm/s). setStretch() admits the readings by time instead: from the first one inside
+// the stretch on, whatever they read, until the run leaves it by its other end.
 #ifndef ENCODERLESS_SENSE_APPROACH_SPEED_H
 #define ENCODERLESS_SENSE_APPROACH_SPEED_H
 
@@ -17,6 +23,7 @@
 #include "../core/ring_buffer.h"
 #include "../core/status.h"
 #include "../core/timing.h"
+#include "fold_back_guard.h"
 
 namespace encoderless {
 
@@ -36,12 +43,39 @@ class ApproachSpeed {
   void setWindowUs(uint32_t windowUs) { windowUs_ = windowUs; }
   /// Fewest valid bins (>= 3) in the window for an estimate; fewer gives NotEnoughData.
   void setMinPoints(uint8_t n) { minPoints_ = n < 3 ? 3 : n; }
-  /// Largest allowed |residual| of one bin, cm; beyond it the window is rejected as Outliers.
-  /// Default 3 cm: a few times the noise of a median-filtered, binned reading at 40 cm.
-  void setResidualLimitCm(float cm) { residualLimitCm_ = cm; }
+  /// Largest allowed |residual| of one bin at distance d: baseCm * (1 + (d / growthCm)^2); one bin
+  /// beyond it rejects the window as Outliers. The Sharp's noise in cm grows as d^2 (its noise in
+  /// volts is even, and dd/dv = d^2/K), so the limit does too. Defaults 2 cm and 30 cm (2.2 cm at
+  /// 10 cm, 4 cm at 30, 5.6 at 40): 4-5 sigma of a 100 ms bin of GNBot-like readings (0.025 V) at
+  /// 30-40 cm, and a floor nearer, where the noise is far smaller than anything else in the beam.
+  void setResidualLimit(float baseCm, float growthCm = 30.0f) {
+    limitBaseCm_ = baseCm;
+    limitGrowthCm_ = growthCm > 0.0f ? growthCm : 1.0f;
+  }
+  /// The limit at a distance, cm (see setResidualLimit).
+  float residualLimitCm(float distanceCm) const {
+    const float r = distanceCm / limitGrowthCm_;
+    return limitBaseCm_ * (1.0f + r * r);
+  }
+
+  /// Use only one stretch of the run, [nearCm, farCm]. motion Toward: readings count from the first
+  /// valid one below farCm until the first valid one below nearCm (excluded, as is all after it);
+  /// Away: from the first valid one above nearCm until the first above farCm. StillOrUnknown (the
+  /// default): no stretch, every valid reading counts. Applies from the next add(); reset() rearms.
+  void setStretch(float nearCm, float farCm, WallMotion motion) {
+    stretchNearCm_ = nearCm;
+    stretchFarCm_ = farCm;
+    stretchMotion_ = motion;
+    stretchState_ = kBefore;
+  }
+  /// True while readings are being admitted (always true without a stretch).
+  bool inStretch() const { return stretchMotion_ == WallMotion::StillOrUnknown || stretchState_ == kInside; }
+  /// True once the run has left the stretch by its far-side end (no more readings will count).
+  bool stretchDone() const { return stretchMotion_ != WallMotion::StillOrUnknown && stretchState_ == kAfter; }
 
   /// Forget all readings (e.g. when a new run starts).
   void reset() {
+    stretchState_ = kBefore;
     bins_.clear();
     binOpen_ = false;
     status_ = Status::NotEnoughData;
@@ -52,7 +86,16 @@ class ApproachSpeed {
 
   /// Feed one reading taken at tUs; valid = false for readings a sensor flagged (they still count
   /// as time passing). Returns true when a bin was closed and the estimate recomputed (O(N) floats).
+  /// After a stretch is done (see setStretch) it ignores readings and keeps that estimate.
   bool add(uint32_t tUs, float distanceCm, bool valid) {
+    if (stretchDone()) return false;  // the stretch's estimate stays as it is
+    valid = valid && isFiniteF(distanceCm) && admit(distanceCm);
+    if (stretchDone()) {  // this reading left the stretch: close the last bin, then freeze
+      if (!binOpen_) return false;
+      closeBin();
+      evaluate();
+      return true;
+    }
     bool closed = false;
     if (binOpen_ && elapsedUs(tUs, binStartUs_) >= binUs_) {
       closeBin();
@@ -96,6 +139,19 @@ class ApproachSpeed {
     float cm;      // mean distance; NaN when it had no valid reading
   };
 
+  enum : uint8_t { kBefore = 0, kInside = 1, kAfter = 2 };
+
+  /// The stretch gate for one valid reading: true if it counts.
+  bool admit(float cm) {
+    if (stretchMotion_ == WallMotion::StillOrUnknown) return true;
+    const bool toward = stretchMotion_ == WallMotion::Toward;
+    if (stretchState_ == kBefore && (toward ? cm < stretchFarCm_ : cm > stretchNearCm_))
+      stretchState_ = kInside;
+    if (stretchState_ == kInside && (toward ? cm < stretchNearCm_ : cm > stretchFarCm_))
+      stretchState_ = kAfter;
+    return stretchState_ == kInside;
+  }
+
   void closeBin() {
     Bin b;
     if (binValid_ > 0) {
@@ -134,10 +190,14 @@ class ApproachSpeed {
     }
     const float meanX = sumX / float(validInWindow_);
     float worst = 0.0f, sxx = 0.0f;
+    bool outlier = false;
     for (uint8_t i = firstValid; i < n; ++i) {
       if (!isFiniteF(bins_[i].cm)) continue;
       const float x = elapsedS(bins_[i].tUs, bins_[firstValid].tUs);
-      worst = maxOf(worst, absOf(bins_[i].cm - line.predict(x)));
+      const float fitted = line.predict(x);
+      const float res = absOf(bins_[i].cm - fitted);
+      worst = maxOf(worst, res);
+      outlier = outlier || res > residualLimitCm(fitted);
       sxx += (x - meanX) * (x - meanX);
     }
     rate_ = line.slope();
@@ -145,14 +205,18 @@ class ApproachSpeed {
     worst_ = worst;
     const float dof = float(validInWindow_ - 2);
     stdErr_ = sxx > 0.0f ? sqrtf(rms_ * rms_ * float(validInWindow_) / dof / sxx) : NAN;
-    status_ = worst > residualLimitCm_ ? Status::Outliers : Status::Ok;
+    status_ = outlier ? Status::Outliers : Status::Ok;
   }
 
   RingBuffer<Bin, N> bins_;
   uint32_t binUs_ = kDefaultBinUs;
   uint32_t windowUs_ = kDefaultWindowUs;
-  float residualLimitCm_ = 3.0f;
+  float limitBaseCm_ = 2.0f;
+  float limitGrowthCm_ = 30.0f;
   uint8_t minPoints_ = kDefaultMinPoints;
+  float stretchNearCm_ = 0.0f, stretchFarCm_ = 0.0f;
+  WallMotion stretchMotion_ = WallMotion::StillOrUnknown;
+  uint8_t stretchState_ = kBefore;
   // the open bin
   bool binOpen_ = false;
   uint32_t binStartUs_ = 0;
