@@ -1,0 +1,687 @@
+// Polled MPU6050 driver: continuous yaw from the gyro without an interrupt pin and without ever
+// waiting on the chip. Templated on the I2C bus seam (core/seams.h): `Mpu6050<WireBus> imu(bus);`.
+//
+// Raw-gyro mode (begin(); needs no firmware): the FIFO is fed with gyro samples at the configured
+// rate (200 Hz); update() reads the complete samples the FIFO holds (at most
+// maxFifoBytesPerUpdate bytes, in transfers of at most 32 bytes) and integrates yaw with the chip's
+// own sample period, never with loop timing. Bias: calibrateAtRest() (non-blocking), then a
+// zero-velocity update while the caller says the robot is stationary.
+//
+// DMP mode (beginDmp(); needs a MotionApps image the user supplies, PROGMEM on AVR): the image is
+// uploaded one verified chunk (<= 16 bytes, never across a 256-byte bank) per update(), the program
+// start and output rate are set, and the 42- or 28-byte packets give yaw, pitch and roll.
+//
+// Faults, and what the driver does (counted in counters()):
+//   - FIFO overflow (INT_STATUS bit or count 1024), a count that is not a whole number of samples or
+//     packets (checked twice), or a packet whose quaternion is not unit length -> FIFO reset,
+//     update() returns FifoOverflow. The lost time is estimated from host time (nowUs): in raw mode
+//     it is integrated with the last measured rate (the rate of the last batch); in DMP mode the
+//     next packet's quaternion already holds the rotation, the host time only picks the turn count.
+//   - a failed transfer -> its status, then back-off (no bus access for 1, 2, 4 ... 128 ms);
+//     after 3 failures in a row the chip is re-initialised once the bus answers again.
+//   - no sample for noDataTimeoutMs (chip reset or asleep behind our back), or the rate, filter,
+//     scale or power registers no longer as written (checked every configCheckMs) ->
+//     re-initialisation, update() returns DeviceReset; the gap is filled as above.
+//   - nothing at the address -> begin() returns NoDevice after one transfer.
+// No call blocks on anything but a bounded number of bus transfers (update(): at most 8).
+#ifndef ENCODERLESS_IMU_MPU6050_H
+#define ENCODERLESS_IMU_MPU6050_H
+
+#include <stdint.h>
+#include <string.h>
+
+#include "../core/angle.h"
+#include "../core/status.h"
+#include "../core/timing.h"
+#include "dmp_image.h"
+#include "dmp_packet.h"
+#include "mpu6050_registers.h"
+#include "rest_calibration.h"
+#include "yaw_integrator.h"
+#include "zero_rate_update.h"
+
+namespace encoderless {
+
+enum class ImuMode : uint8_t { RawGyro = 0, Dmp = 1 };
+
+/// Settings read by begin()/beginDmp(); change them through config() before calling those.
+struct Mpu6050Config {
+  uint16_t sampleRateHz = 200;          ///< raw mode; the chip gives gyroRate / (1 + div), div 0..255
+  uint8_t dlpfCfg = 2;                  ///< raw mode DLPF_CFG 0..6 (2: 98 Hz, 2.8 ms delay; 0: 8 kHz gyro)
+  uint16_t fullScaleDps = 500;          ///< raw mode: 250, 500, 1000 or 2000 deg/s
+  bool fifoAllAxes = false;             ///< raw mode: FIFO holds X, Y, Z (6 B/sample) instead of Z (2 B)
+  uint8_t maxFifoBytesPerUpdate = 128;  ///< FIFO bytes read per update() (at least one sample/packet)
+  uint8_t dmpRateDivider = 1;           ///< MotionApps 2.0 output rate 200 / (1 + div) Hz (1: 100 Hz)
+  uint16_t wakeSettleMs = 50;           ///< samples discarded after (re)configuration (gyro start-up)
+  uint16_t noDataTimeoutMs = 50;        ///< no sample for this long (and >= 5 periods) = check the chip
+  uint16_t configCheckMs = 1000;        ///< re-read the configuration this often while running (0: never)
+  bool acceptUnknownIdentity = false;   ///< begin() accepts any WHO_AM_I value
+};
+
+/// Event counters since begin().
+struct Mpu6050Counters {
+  uint32_t samples = 0;      ///< gyro samples (raw mode) or DMP packets integrated
+  uint32_t lostSamples = 0;  ///< samples estimated lost in gaps
+  uint32_t lostMs = 0;       ///< host time covered by gap filling, ms
+  uint16_t fifoResets = 0;   ///< FIFO resets after overflow or misalignment
+  uint16_t busErrors = 0;    ///< failed transfers
+  uint16_t reinits = 0;      ///< re-initialisations (chip reset, asleep, stalled, repeated bus failures)
+};
+
+template <typename Bus>
+class Mpu6050 {
+ public:
+  static const uint8_t kMaxTransferBytes = 32;
+  static const uint8_t kFailuresBeforeReinit = 3;
+  static const uint32_t kDeviceResetWaitUs = 100000;  // MotionApps loaders wait 30-100 ms
+
+  /// address: 0x68 (AD0 low) or 0x69 (AD0 high). Touches nothing until begin().
+  /// constexpr so that a global driver needs no start-up code (its state is a flash image).
+  constexpr explicit Mpu6050(Bus& bus, uint8_t address = mpu6050::kAddressAd0Low) : bus_(bus), addr_(address) {}
+
+  /// Settings used by the next begin()/beginDmp().
+  Mpu6050Config& config() { return cfg_; }
+  /// Settings used by the next calibrateAtRest().
+  RestCalibrationConfig& calibrationConfig() { return cal_.config(); }
+  /// Zero-velocity update settings (take effect at once).
+  void setZeroRateConfig(const ZeroRateUpdateConfig& c) { zupt_.setConfig(c); }
+
+  /// Raw-gyro mode. Checks WHO_AM_I, wakes the chip on the Z-gyro PLL clock, sets sample rate, DLPF,
+  /// full scale and the FIFO, and resets yaw and counters. Blocks on about 10 short transfers.
+  /// Returns Ok (samples flow after wakeSettleMs), NoDevice, WrongDevice, BusTimeout, BusError,
+  /// VerifyFailed (registers did not keep what was written) or InvalidArgument (dlpfCfg > 7).
+  Status begin(uint32_t nowUs) {
+    if (cfg_.dlpfCfg > 7) return Status::InvalidArgument;
+    Status s = startCommon(nowUs, ImuMode::RawGyro);
+    useItem_ = &rawItemThunk;
+    if (s != Status::Ok) return s;
+    s = configureRaw();
+    if (s != Status::Ok) {
+      state_ = State::Off;
+      return s;
+    }
+    return Status::Ok;
+  }
+
+  /// DMP mode with a user-supplied MotionApps image (PROGMEM on AVR; length 1..2048 bytes). Checks
+  /// WHO_AM_I and resets the chip, then returns Busy: update() waits out the reset, uploads and
+  /// verifies one chunk per call (a 1929-byte image takes 121 calls) and starts the DMP.
+  /// Returns Busy, NoDevice, WrongDevice, a bus status or InvalidArgument. update() returns
+  /// VerifyFailed if a chunk does not read back identically twice in a row.
+  Status beginDmp(uint32_t nowUs, const uint8_t* image, uint16_t length, DmpFirmware firmware) {
+    if (!image || length == 0 || length > 8 * mpu6050::kDmpBankSize) return Status::InvalidArgument;
+    image_ = image;
+    imageLength_ = length;
+    firmware_ = firmware;
+    Status s = startCommon(nowUs, ImuMode::Dmp);
+    useItem_ = &dmpItemThunk;
+    loadStep_ = &loadStepThunk;
+    if (s != Status::Ok) return s;
+    s = startDmpReset();
+    if (s != Status::Ok) {
+      state_ = State::Off;
+      return s;
+    }
+    return Status::Busy;
+  }
+
+  /// Reads and integrates what the FIFO holds (raw samples or DMP packets); call every loop.
+  /// Returns Ok (new data used), NoData (FIFO empty), Busy (starting: settling or uploading),
+  /// FifoOverflow or DeviceReset (recovered this call, see the header comment), a bus status
+  /// (the transfer failed or the driver is backing off), VerifyFailed, or NotStarted.
+  Status update(uint32_t nowUs) {
+    now_ = nowUs;
+    if (state_ == State::Off) return Status::NotStarted;
+    if (state_ == State::Failed) return failStatus_;
+    if (backoff_) {
+      if (!reached(nowUs, retryAtUs_)) return lastError_;
+      backoff_ = false;
+    }
+    Status s;
+    if (needReinit_) {
+      s = reinit();
+    } else {
+      switch (state_) {
+        case State::Settling: s = settle(); break;
+        case State::Running: s = poll(); break;
+        default: s = loadStep_ ? loadStep_(*this) : Status::NotStarted; break;
+      }
+    }
+    if (cal_.running()) cal_.poll(nowUs);
+    if (!calApplied_ && cal_.status() == Status::Ok) applyCalibration();
+    return s;
+  }
+
+  /// True once samples (or packets) are being integrated.
+  bool isReady() const { return state_ == State::Running; }
+  ImuMode mode() const { return mode_; }
+
+  /// Continuous yaw, degrees, CCW positive seen from above (three left turns read 1080).
+  float yawDeg() const { return yaw_.yawDeg(); }
+  /// Sets the current yaw (deg), e.g. 0 to take the present heading as the reference.
+  void setYawDeg(float deg) { yaw_.setYawDeg(deg); }
+  /// Yaw rate (bias and scale corrected), deg/s, mean over the samples of the last update().
+  float rateDps() const { return yaw_.rateDps(); }
+  /// DMP mode: pitch and roll of the last packet, degrees; 0 in raw mode.
+  float pitchDeg() const { return pitchDeg_; }
+  float rollDeg() const { return rollDeg_; }
+  /// Raw mode with fifoAllAxes: last X and Y rates (bias not removed), deg/s; 0 otherwise.
+  float rateXDps() const { return float(rawX_) * invLsb_; }
+  float rateYDps() const { return float(rawY_) * invLsb_; }
+  /// Sensor time per sample (raw) or per DMP packet, s.
+  float samplePeriodS() const { return periodS_; }
+
+  /// Starts measuring the bias at rest (non-blocking; progress in update()). In DMP mode it waits
+  /// for the DMP's start-up transient: the window is accepted only when its drift is within
+  /// 0.5 deg/min (unless calibrationConfig().settledDps says otherwise), timeout at least 60 s.
+  void calibrateAtRest(uint32_t nowUs) {
+    RestCalibrationConfig& c = cal_.config();
+    if (mode_ == ImuMode::Dmp) {
+      if (c.settledDps <= 0.0f) c.settledDps = 0.5f / 60.0f;
+      if (c.timeoutS < 60.0f) c.timeoutS = 60.0f;
+    }
+    cal_.start(nowUs);
+    calApplied_ = false;
+  }
+  /// Busy while calibrating, then Ok, Moved (kept moving until the timeout), Timeout (no data or,
+  /// in DMP mode, never settled) or Aborted; NotStarted before the first calibrateAtRest().
+  Status calibrationStatus() const { return cal_.status(); }
+  bool isCalibrating() const { return cal_.running(); }
+  void abortCalibration() { cal_.abort(); }
+  /// Bias removed from the rate, deg/s (in DMP mode: the DMP's residual drift).
+  float biasDps() const { return yaw_.biasDps(); }
+  /// Sets the bias (deg/s), e.g. one stored from an earlier calibration.
+  void setBiasDps(float b) { yaw_.setBiasDps(b); }
+  /// 1-sigma uncertainty of the last calibration as a drift, deg/min (0 before one succeeded).
+  float residualDriftDpm() const { return residualDpm_; }
+
+  /// The caller's word that the motors are stopped: while true and the rate is quiet, the bias
+  /// follows the gyro slowly (zero-velocity update). Blocks on nothing.
+  void setStationary(bool stationary) { zupt_.setStationary(stationary); }
+  bool stationary() const { return zupt_.stationary(); }
+  /// Zero-velocity updates applied / rejected (rate not quiet) so far.
+  uint32_t zeroRateUpdates() const { return zupt_.updates(); }
+
+  /// Multiplies the corrected rate (a gyro scale calibrated later: 1/1.02 for one that reads 2 %
+  /// high; negative if the chip is mounted upside down). Default 1.
+  void setScaleCorrection(float k) { yaw_.setScale(k); }
+  float scaleCorrection() const { return yaw_.scale(); }
+
+  const Mpu6050Counters& counters() const { return counters_; }
+  /// Last failure seen (bus status, FifoOverflow, DeviceReset...), Ok if none yet.
+  Status lastError() const { return lastError_; }
+  /// WHO_AM_I read by begin().
+  uint8_t whoAmI() const { return whoAmI_; }
+  uint8_t address() const { return addr_; }
+
+ private:
+  enum class State : uint8_t { Off, Settling, Running, DmpResetWait, DmpUpload, Failed };
+
+  // The DMP code is reached only through these pointers, which beginDmp() sets: a sketch that
+  // never calls beginDmp() does not instantiate (or pay flash for) the DMP loader and parser.
+  typedef bool (*ItemFn)(Mpu6050&, const uint8_t*);
+  typedef Status (*StepFn)(Mpu6050&);
+  static bool rawItemThunk(Mpu6050& m, const uint8_t* p) { return m.useRawItem(p); }
+  static bool dmpItemThunk(Mpu6050& m, const uint8_t* p) { return m.useDmpItem(p); }
+  static Status loadStepThunk(Mpu6050& m) {
+    return m.state_ == State::DmpResetWait ? m.dmpAfterReset() : m.uploadChunk();
+  }
+
+  // --- bus access: every failure is counted and starts the back-off ---
+  Status noteBus(Status s) {
+    if (s == Status::Ok) {
+      consecutiveFailures_ = 0;
+      return s;
+    }
+    ++counters_.busErrors;
+    lastError_ = s;
+    if (consecutiveFailures_ < 255) ++consecutiveFailures_;
+    const uint8_t shift = consecutiveFailures_ > 8 ? 7 : uint8_t(consecutiveFailures_ - 1);
+    retryAtUs_ = now_ + (uint32_t(1000) << shift);
+    backoff_ = true;
+    if (consecutiveFailures_ >= kFailuresBeforeReinit && state_ != State::Off) needReinit_ = true;
+    return s;
+  }
+  Status readRegs(uint8_t reg, uint8_t* buf, uint8_t len) { return noteBus(bus_.read(addr_, reg, buf, len)); }
+  Status writeRegs(uint8_t reg, const uint8_t* buf, uint8_t len) {
+    return noteBus(bus_.write(addr_, reg, buf, len));
+  }
+  Status writeReg(uint8_t reg, uint8_t v) { return writeRegs(reg, &v, 1); }
+
+  // --- start-up ---
+  Status startCommon(uint32_t nowUs, ImuMode mode) {
+    now_ = nowUs;
+    mode_ = mode;
+    state_ = State::Off;
+    counters_ = Mpu6050Counters();
+    lastError_ = Status::Ok;
+    backoff_ = false;
+    needReinit_ = false;
+    fifoSuspect_ = false;
+    consecutiveFailures_ = 0;
+    yaw_.reset(0.0f);
+    pitchDeg_ = rollDeg_ = 0.0f;
+    rawX_ = rawY_ = 0;
+    fresh_ = true;
+    uint8_t id = 0;
+    Status s = bus_.read(addr_, mpu6050::kWhoAmI, &id, 1);
+    if (s != Status::Ok) {
+      ++counters_.busErrors;
+      lastError_ = s == Status::BusNack ? Status::NoDevice : s;
+      return lastError_;
+    }
+    whoAmI_ = id;
+    if (!cfg_.acceptUnknownIdentity && !mpu6050::isKnownWhoAmI(id)) {
+      lastError_ = Status::WrongDevice;
+      return lastError_;
+    }
+    return Status::Ok;
+  }
+
+  uint8_t userCtrlRun() const {
+    return uint8_t(mpu6050::kUserFifoEn | (mode_ == ImuMode::Dmp ? mpu6050::kUserDmpEn : 0));
+  }
+
+  Status configureRaw() {
+    const uint8_t dlpf = cfg_.dlpfCfg;
+    const uint16_t gyroHz = mpu6050::gyroRateHz(dlpf);
+    const uint16_t want = cfg_.sampleRateHz == 0 ? 1 : cfg_.sampleRateHz;
+    uint32_t div = (uint32_t(gyroHz) + want / 2) / want;
+    div = div == 0 ? 0 : div - 1;
+    if (div > 255) div = 255;
+    const uint8_t fsSel = mpu6050::fsSelFor(cfg_.fullScaleDps);
+    periodS_ = float(1 + div) / float(gyroHz);
+    invLsb_ = 1.0f / mpu6050::lsbPerDps(fsSel);
+    itemSize_ = cfg_.fifoAllAxes ? 6 : 2;
+    expectedPwr_ = mpu6050::kClockPllZGyro;
+    expected_[0] = uint8_t(div);
+    expected_[1] = dlpf;
+    expected_[2] = uint8_t(fsSel << 3);
+    Status s = writeReg(mpu6050::kPwrMgmt1, expectedPwr_);  // wake, PLL with Z gyro reference
+    if (s == Status::Ok) s = writeReg(mpu6050::kPwrMgmt2, 0);
+    if (s == Status::Ok) s = writeReg(mpu6050::kUserCtrl, 0);  // DMP and FIFO off while reconfiguring
+    if (s == Status::Ok) s = writeRegs(mpu6050::kSmplrtDiv, expected_, 3);
+    if (s == Status::Ok) s = writeReg(mpu6050::kIntEnable, 0);
+    if (s == Status::Ok)
+      s = writeReg(mpu6050::kFifoEn, cfg_.fifoAllAxes ? uint8_t(mpu6050::kFifoEnXg | mpu6050::kFifoEnYg |
+                                                                 mpu6050::kFifoEnZg)
+                                                       : mpu6050::kFifoEnZg);
+    if (s == Status::Ok) s = writeReg(mpu6050::kUserCtrl, uint8_t(userCtrlRun() | mpu6050::kUserFifoReset));
+    if (s != Status::Ok) return s;
+    bool intact = false;
+    s = configIntact(intact);
+    if (s != Status::Ok) return s;
+    if (!intact) {
+      lastError_ = Status::VerifyFailed;
+      return Status::VerifyFailed;
+    }
+    state_ = State::Settling;
+    stateUntilUs_ = now_ + uint32_t(cfg_.wakeSettleMs) * 1000u;
+    return Status::Ok;
+  }
+
+  /// Reads back power, rate, filter and scale registers and the FIFO/DMP enables.
+  Status configIntact(bool& intact) {
+    uint8_t pwr = 0, uc = 0, c[3] = {0, 0, 0};
+    Status s = readRegs(mpu6050::kPwrMgmt1, &pwr, 1);
+    if (s == Status::Ok) s = readRegs(mpu6050::kSmplrtDiv, c, 3);
+    if (s == Status::Ok) s = readRegs(mpu6050::kUserCtrl, &uc, 1);
+    if (s != Status::Ok) return s;
+    intact = (pwr & (mpu6050::kPwrSleep | mpu6050::kPwrClockMask)) == expectedPwr_ && c[0] == expected_[0] &&
+             (c[1] & 0x07) == (expected_[1] & 0x07) && (c[2] & 0x18) == expected_[2] &&
+             (uc & (mpu6050::kUserFifoEn | mpu6050::kUserDmpEn)) == userCtrlRun();
+    return Status::Ok;
+  }
+
+  Status settle() {
+    if (!reached(now_, stateUntilUs_)) return Status::Busy;
+    const Status s = writeReg(mpu6050::kUserCtrl, uint8_t(userCtrlRun() | mpu6050::kUserFifoReset));
+    if (s != Status::Ok) return s;
+    startRunning();
+    return Status::NoData;
+  }
+
+  void startRunning() {
+    if (fresh_) {
+      lastSampleHostUs_ = now_;
+      fresh_ = false;
+    } else {
+      fillGap(true);  // after a re-initialisation even the DMP lost its reference
+    }
+    state_ = State::Running;
+    lastDataUs_ = now_;
+    lastCheckUs_ = now_;
+    havePrevYaw_ = false;
+    dmpGapS_ = 0.0f;
+  }
+
+  Status reinit() {
+    needReinit_ = false;
+    ++counters_.reinits;
+    const Status s = mode_ == ImuMode::RawGyro ? configureRaw() : startDmpReset();
+    if (s != Status::Ok) {
+      needReinit_ = true;
+      return s;
+    }
+    lastError_ = Status::DeviceReset;
+    return Status::DeviceReset;
+  }
+
+  // --- DMP loading ---
+  Status startDmpReset() {
+    const Status s = writeReg(mpu6050::kPwrMgmt1, mpu6050::kPwrDeviceReset);
+    if (s != Status::Ok) return s;
+    state_ = State::DmpResetWait;
+    stateUntilUs_ = now_ + kDeviceResetWaitUs;
+    signalResetDone_ = false;
+    return Status::Ok;
+  }
+
+  Status dmpAfterReset() {
+    if (!reached(now_, stateUntilUs_)) return Status::Busy;
+    const bool v20 = firmware_ == DmpFirmware::MotionApps20;
+    if (!v20 && !signalResetDone_) {
+      // 6.12 loaders reset the signal paths and wait again before configuring.
+      const Status s = writeReg(mpu6050::kUserCtrl, 0x07);
+      if (s != Status::Ok) return s;
+      signalResetDone_ = true;
+      stateUntilUs_ = now_ + kDeviceResetWaitUs;
+      return Status::Busy;
+    }
+    expectedPwr_ = v20 ? mpu6050::kClockPllZGyro : mpu6050::kClockPllXGyro;
+    expected_[0] = 4;                      // 200 Hz sampling, which the DMP expects
+    expected_[1] = v20 ? 0x0B : 0x01;      // 2.0: EXT_SYNC on TEMP_OUT_L, DLPF 42 Hz; 6.12: DLPF 188 Hz
+    expected_[2] = uint8_t(3 << 3);        // +-2000 deg/s
+    periodS_ = v20 ? float(1 + cfg_.dmpRateDivider) / 200.0f : 0.01f;
+    invLsb_ = 1.0f / mpu6050::lsbPerDps(3);
+    itemSize_ = dmpPacketSize(firmware_);
+    Status s = writeReg(mpu6050::kPwrMgmt1, expectedPwr_);
+    if (s == Status::Ok) s = writeReg(mpu6050::kPwrMgmt2, 0);
+    if (s == Status::Ok) s = writeReg(mpu6050::kIntEnable, 0);
+    if (s == Status::Ok) s = writeReg(mpu6050::kFifoEn, 0);  // the DMP alone feeds the FIFO
+    if (s == Status::Ok) s = writeReg(mpu6050::kAccelConfig, 0);
+    if (s == Status::Ok) s = writeRegs(mpu6050::kSmplrtDiv, expected_, 3);
+    if (s != Status::Ok) return s;
+    state_ = State::DmpUpload;
+    uploadPos_ = 0;
+    verifyRetries_ = 0;
+    return Status::Busy;
+  }
+
+  /// Writes n bytes at DMP memory address memAddr and reads them back. Sets ok = identical.
+  Status writeMemory(uint16_t memAddr, const uint8_t* data, uint8_t n, bool& ok) {
+    const uint8_t sel[2] = {uint8_t(memAddr >> 8), uint8_t(memAddr & 0xFF)};
+    uint8_t back[mpu6050::kDmpChunkSize];
+    Status s = writeRegs(mpu6050::kBankSel, sel, 2);
+    if (s == Status::Ok) s = writeRegs(mpu6050::kMemRw, data, n);
+    if (s == Status::Ok) s = writeRegs(mpu6050::kBankSel, sel, 2);
+    if (s == Status::Ok) s = readRegs(mpu6050::kMemRw, back, n);
+    ok = s == Status::Ok && memcmp(back, data, n) == 0;
+    return s;
+  }
+
+  Status verifyOutcome(bool ok) {
+    if (ok) {
+      verifyRetries_ = 0;
+      return Status::Ok;
+    }
+    if (verifyRetries_ < 1) {
+      ++verifyRetries_;
+      return Status::Busy;  // the same chunk again on the next call
+    }
+    state_ = State::Failed;
+    failStatus_ = lastError_ = Status::VerifyFailed;
+    return Status::VerifyFailed;
+  }
+
+  Status uploadChunk() {
+    const uint8_t n = dmpChunkLength(uploadPos_, imageLength_);
+    if (n == 0) return finishDmp();
+    uint8_t chunk[mpu6050::kDmpChunkSize];
+    for (uint8_t i = 0; i < n; ++i) chunk[i] = dmpImageByte(image_, uint16_t(uploadPos_ + i));
+    bool ok = false;
+    const Status s = writeMemory(uploadPos_, chunk, n, ok);
+    if (s != Status::Ok) return s;
+    const Status v = verifyOutcome(ok);
+    if (v != Status::Ok) return v;
+    uploadPos_ = uint16_t(uploadPos_ + n);
+    return Status::Busy;
+  }
+
+  Status finishDmp() {
+    const bool v20 = firmware_ == DmpFirmware::MotionApps20;
+    Status s = Status::Ok;
+    if (v20) {
+      const uint8_t rate[2] = {0x00, cfg_.dmpRateDivider};
+      bool ok = false;
+      s = writeMemory(mpu6050::kDmpRateAddress20, rate, 2, ok);
+      if (s != Status::Ok) return s;
+      const Status v = verifyOutcome(ok);
+      if (v != Status::Ok) return v;
+      const uint8_t motion[4] = {2, 80, 156, 0};  // MOT_THR, MOT_DUR, ZRMOT_THR, ZRMOT_DUR as MotionApps 2.0
+      s = writeRegs(mpu6050::kMotThr, motion, 4);
+    }
+    const uint16_t start = dmpStartAddress(firmware_);
+    const uint8_t startBytes[2] = {uint8_t(start >> 8), uint8_t(start & 0xFF)};
+    if (s == Status::Ok) s = writeRegs(mpu6050::kDmpCfg1, startBytes, 2);
+    if (s == Status::Ok)
+      s = writeReg(mpu6050::kUserCtrl,
+                   uint8_t(mpu6050::kUserFifoEn | mpu6050::kUserDmpReset | mpu6050::kUserFifoReset));
+    if (s == Status::Ok) s = writeReg(mpu6050::kUserCtrl, uint8_t(userCtrlRun() | mpu6050::kUserFifoReset));
+    if (s != Status::Ok) return s;
+    startRunning();
+    return Status::NoData;
+  }
+
+  // --- running ---
+  uint32_t periodUs() const { return uint32_t(periodS_ * 1e6f + 0.5f); }
+  uint32_t noDataUs() const {
+    const uint32_t a = uint32_t(cfg_.noDataTimeoutMs) * 1000u, b = 5u * periodUs();
+    return a > b ? a : b;
+  }
+
+  /// Accounts for the time since the last sample: integrated with the last rate (withRate), or,
+  /// when the DMP kept running through it, left to the next packet's quaternion. Counted either way.
+  void fillGap(bool withRate) {
+    const uint32_t gapUs = elapsedUs(now_, lastSampleHostUs_);
+    lastSampleHostUs_ = now_;
+    if (withRate)
+      yaw_.fillGap(float(gapUs) * 1e-6f);
+    else
+      dmpGapS_ = float(gapUs) * 1e-6f;
+    counters_.lostSamples += gapUs / (periodUs() ? periodUs() : 1);
+    counters_.lostMs += (gapUs + 500u) / 1000u;
+  }
+
+  Status resetFifo() {
+    ++counters_.fifoResets;
+    lastError_ = Status::FifoOverflow;
+    const Status s = writeReg(mpu6050::kUserCtrl, uint8_t(userCtrlRun() | mpu6050::kUserFifoReset));
+    if (s != Status::Ok) {
+      fifoSuspect_ = true;  // try again next time
+      return s;
+    }
+    fifoSuspect_ = false;
+    fillGap(mode_ == ImuMode::RawGyro || !havePrevYaw_);
+    return Status::FifoOverflow;
+  }
+
+  Status readCount(uint16_t& count) {
+    uint8_t c[2] = {0, 0};
+    const Status s = readRegs(mpu6050::kFifoCountH, c, 2);
+    count = uint16_t(uint16_t(c[0]) << 8 | c[1]);
+    return s;
+  }
+
+  Status poll() {
+    if (fifoSuspect_) return resetFifo();
+    if (cfg_.configCheckMs && elapsedUs(now_, lastCheckUs_) >= uint32_t(cfg_.configCheckMs) * 1000u) {
+      lastCheckUs_ = now_;
+      bool intact = true;
+      const Status s = configIntact(intact);
+      if (s != Status::Ok) return s;
+      if (!intact) return reinit();
+    }
+    uint16_t count = 0;
+    Status s = readCount(count);
+    if (s != Status::Ok) return s;
+    if (count == 0) {
+      if (elapsedUs(now_, lastDataUs_) > noDataUs()) return reinit();
+      return Status::NoData;
+    }
+    lastDataUs_ = now_;
+    uint8_t st = 0;
+    s = readRegs(mpu6050::kIntStatus, &st, 1);
+    if (s != Status::Ok) return s;
+    if ((st & mpu6050::kIntFifoOverflow) || count >= mpu6050::kFifoSize) return resetFifo();
+    if (count % itemSize_ != 0) {
+      s = readCount(count);  // a second look: the chip may have been writing a packet
+      if (s != Status::Ok) return s;
+      if (count % itemSize_ != 0 || count >= mpu6050::kFifoSize) return resetFifo();
+    }
+    const uint16_t available = count / itemSize_;
+    uint16_t take = cfg_.maxFifoBytesPerUpdate / itemSize_;
+    if (take == 0) take = 1;
+    if (take > available) take = available;
+    uint16_t bytes = uint16_t(take * itemSize_);
+    uint8_t buf[kMaxTransferBytes];
+    uint8_t item[mpu6050::kDmpPacketSize20];
+    uint8_t pos = 0;
+    uint16_t done = 0;
+    while (bytes > 0) {
+      const uint8_t n = bytes > kMaxTransferBytes ? kMaxTransferBytes : uint8_t(bytes);
+      s = readRegs(mpu6050::kFifoRw, buf, n);
+      if (s != Status::Ok) {
+        // A NACK before any byte of a packet moved leaves the FIFO aligned; anything else may not.
+        if (pos != 0 || s != Status::BusNack) fifoSuspect_ = true;
+        break;
+      }
+      for (uint8_t i = 0; i < n; ++i) {
+        item[pos++] = buf[i];
+        if (pos < itemSize_) continue;
+        pos = 0;
+        if (!useItem_(*this, item)) {
+          endBatch(available, done);
+          return resetFifo();
+        }
+        ++done;
+      }
+      bytes = uint16_t(bytes - n);
+    }
+    endBatch(available, done);
+    if (s != Status::Ok) return s;
+    return done > 0 ? Status::Ok : Status::NoData;
+  }
+
+  void endBatch(uint16_t available, uint16_t done) {
+    yaw_.endBatch();
+    const uint32_t left = uint32_t(available - done) * periodUs();
+    if (done > 0) lastSampleHostUs_ = now_ - left;
+  }
+
+  /// One raw FIFO sample (Z, or X Y Z).
+  bool useRawItem(const uint8_t* p) {
+    if (itemSize_ == 6) {
+      rawX_ = int16_t(uint16_t(p[0]) << 8 | p[1]);
+      rawY_ = int16_t(uint16_t(p[2]) << 8 | p[3]);
+    }
+    const uint8_t z = uint8_t(itemSize_ - 2);
+    const int16_t raw = int16_t(uint16_t(p[z]) << 8 | p[z + 1]);
+    feed(float(raw) * invLsb_ * periodS_, periodS_, true);
+    return true;
+  }
+
+  /// One DMP packet; false if it cannot be a valid packet (misaligned).
+  bool useDmpItem(const uint8_t* p) {
+    Quaternion q;
+    if (!parseDmpQuaternion(p, q)) return false;
+    const float yaw = quaternionYawDeg(q);
+    pitchDeg_ = quaternionPitchDeg(q);
+    rollDeg_ = quaternionRollDeg(q);
+    if (!havePrevYaw_) {  // first packet after the DMP (re)started: only a reference
+      havePrevYaw_ = true;
+      prevYawDeg_ = yaw;
+      return true;
+    }
+    float delta = wrapDeg180(yaw - prevYawDeg_);
+    prevYawDeg_ = yaw;
+    if (dmpGapS_ > 0.0f) {
+      // Packets were lost: the rotation since the last one may exceed half a turn; the last rate
+      // over the lost time picks the turn count.
+      const float dt = dmpGapS_ + periodS_;
+      const float predicted = yaw_.rateDps() * dt;
+      delta = predicted + wrapDeg180(delta - predicted);
+      dmpGapS_ = 0.0f;
+      feed(delta, dt, false);
+      return true;
+    }
+    feed(delta, periodS_, true);
+    return true;
+  }
+
+  /// One increment (deg, bias not removed) over dtS of sensor time; `regular` = one sample period.
+  void feed(float deltaDeg, float dtS, bool regular) {
+    if (regular) {
+      const float rate = deltaDeg / dtS;
+      if (cal_.running()) {
+        cal_.addSample(rate, dtS);
+      } else {
+        float b = yaw_.biasDps();
+        if (zupt_.addSample(rate, dtS, b)) yaw_.setBiasDps(b);
+      }
+    }
+    yaw_.addDelta(deltaDeg, dtS);
+    ++counters_.samples;
+  }
+
+  void applyCalibration() {
+    calApplied_ = true;
+    // The accepted window was integrated with the old bias while the robot was still: take that
+    // error back out of the yaw.
+    const float old = yaw_.biasDps();
+    const float bias = cal_.biasDps();
+    yaw_.adjust(-(bias - old) * cal_.windowS() * yaw_.scale());
+    yaw_.setBiasDps(bias);
+    residualDpm_ = cal_.residualDriftDpm();
+  }
+
+  Bus& bus_;
+  uint8_t addr_;
+  Mpu6050Config cfg_;
+  YawIntegrator yaw_;
+  RestCalibration cal_;
+  ZeroRateUpdate zupt_;
+  Mpu6050Counters counters_;
+  ImuMode mode_ = ImuMode::RawGyro;
+  State state_ = State::Off;
+  Status failStatus_ = Status::Ok;
+  Status lastError_ = Status::Ok;
+  uint8_t whoAmI_ = 0;
+  uint8_t itemSize_ = 2;
+  uint8_t expectedPwr_ = 0;
+  uint8_t expected_[3] = {0, 0, 0};
+  uint8_t consecutiveFailures_ = 0;
+  uint8_t verifyRetries_ = 0;
+  bool backoff_ = false, needReinit_ = false, fifoSuspect_ = false, fresh_ = true;
+  bool havePrevYaw_ = false, signalResetDone_ = false, calApplied_ = true;
+  float periodS_ = 0.005f;
+  float invLsb_ = 1.0f / 65.5f;
+  float residualDpm_ = 0.0f;
+  float pitchDeg_ = 0.0f, rollDeg_ = 0.0f;
+  float prevYawDeg_ = 0.0f;
+  float dmpGapS_ = 0.0f;
+  int16_t rawX_ = 0, rawY_ = 0;
+  uint32_t now_ = 0, stateUntilUs_ = 0, retryAtUs_ = 0;
+  uint32_t lastSampleHostUs_ = 0, lastDataUs_ = 0, lastCheckUs_ = 0;
+  // DMP image
+  const uint8_t* image_ = nullptr;
+  uint16_t imageLength_ = 0;
+  uint16_t uploadPos_ = 0;
+  DmpFirmware firmware_ = DmpFirmware::MotionApps20;
+  ItemFn useItem_ = nullptr;
+  StepFn loadStep_ = nullptr;
+};
+
+}  // namespace encoderless
+
+#endif  // ENCODERLESS_IMU_MPU6050_H
