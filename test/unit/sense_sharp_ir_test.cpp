@@ -10,31 +10,12 @@
 #include "encoderless/sense/sharp_ir.h"
 #include "encoderless/sense/sharp_ir_fit.h"
 #include "encoderless/sense/sharp_ir_model.h"
+#include "fakes/fake_analog.h"
 
 using namespace encoderless;
+using encoderless::fakes::FakeAnalog;
 
 namespace {
-
-/// Models the AnalogInput seam: returns `raw`, or the next queued value if any; counts reads.
-struct ScriptedAnalog {
-  uint16_t raw = 0;
-  uint16_t queue[8] = {};
-  uint8_t queued = 0;
-  uint32_t reads = 0;
-  uint16_t readRaw() {
-    ++reads;
-    if (queued > 0) {
-      const uint16_t v = queue[0];
-      for (uint8_t i = 1; i < queued; ++i) queue[i - 1] = queue[i];
-      --queued;
-      return v;
-    }
-    return raw;
-  }
-  uint16_t maxRaw() const { return 1023; }
-  float referenceVolts() const { return 5.0f; }
-  void inject(uint16_t v) { queue[queued++] = v; }
-};
 
 /// Raw count for a distance with the default model (rounded).
 uint16_t rawFor(float cm) {
@@ -178,18 +159,18 @@ TEST_CASE("sharpMaxErrorCm: over the range only; no point is NaN, no distance is
 }
 
 TEST_CASE("SharpIr: waits for the sensor to warm up and for a full window") {
-  ScriptedAnalog adc;
-  adc.raw = rawFor(25.0f);
-  SharpIr<ScriptedAnalog> ir(adc);
+  FakeAnalog adc;
+  adc.setRaw(rawFor(25.0f));
+  SharpIr<FakeAnalog> ir(adc);
   ir.begin(1000);
   CHECK(ir.status() == Status::NoData);
   CHECK_FALSE(ir.update(1000 + 52000));  // before 53 ms: no read
-  CHECK(adc.reads == 0);
+  CHECK(adc.reads() == 0);
   CHECK(ir.update(1000 + 53000));
   CHECK(ir.status() == Status::NoData);  // 1 of 5
   CHECK_FALSE(ir.isFresh(1000 + 53000));
   run(ir, 1000 + 54000, 40000);  // 4 more samples
-  CHECK(adc.reads == 5);
+  CHECK(adc.reads() == 5);
   CHECK(ir.status() == Status::Ok);
   CHECK(ir.distanceCm() == doctest::Approx(25.0f).epsilon(0.01));
   CHECK(ir.isFresh(1000 + 95000));
@@ -197,29 +178,28 @@ TEST_CASE("SharpIr: waits for the sensor to warm up and for a full window") {
 }
 
 TEST_CASE("SharpIr: one sample per period, on schedule, whatever the loop rate") {
-  ScriptedAnalog adc;
-  adc.raw = rawFor(30.0f);
-  SharpIr<ScriptedAnalog> ir(adc);
+  FakeAnalog adc;
+  adc.setRaw(rawFor(30.0f));
+  SharpIr<FakeAnalog> ir(adc);
   ir.begin(0);
   run(ir, 0, 1053000, 300);  // a 0.3 ms loop for ~1 s after warm-up
-  CHECK(adc.reads == 101);   // 53 ms, 63 ms, ..., 1053 ms
-  SharpIr<ScriptedAnalog> slow(adc);
-  adc.reads = 0;
+  CHECK(adc.reads() == 101);   // 53 ms, 63 ms, ..., 1053 ms
+  SharpIr<FakeAnalog> slow(adc);
+  const uint32_t before = adc.reads();
   slow.begin(0);
   run(slow, 0, 1053000, 25000);  // a loop slower than the period: one sample per call, no bursts
-  CHECK(adc.reads == 40);  // calls at 75, 100, ..., 1050 ms
+  CHECK(adc.reads() - before == 40);  // calls at 75, 100, ..., 1050 ms
 }
 
 TEST_CASE("SharpIr: the median rejects spikes shorter than half the window") {
-  ScriptedAnalog adc;
-  adc.raw = rawFor(20.0f);
-  SharpIr<ScriptedAnalog> ir(adc);
+  FakeAnalog adc;
+  adc.setRaw(rawFor(20.0f));
+  SharpIr<FakeAnalog> ir(adc);
   ir.begin(0);
   uint32_t t = run(ir, 0, 200000);
   REQUIRE(ir.status() == Status::Ok);
   const float d = ir.distanceCm();
-  adc.inject(1023);  // two LED spikes in a row
-  adc.inject(5);
+  adc.setScript({1023, 5, rawFor(20.0f)});  // two LED spikes in a row, then the wall again
   for (int i = 0; i < 5; ++i) {
     t += 10000;
     REQUIRE(ir.update(t));
@@ -232,30 +212,28 @@ TEST_CASE("SharpIr: the median rejects spikes shorter than half the window") {
   ir.update(t += 10000);
   CHECK(ir.spreadRaw() == 0);
   // Three of five bad samples do win: the median is a median.
-  adc.inject(1023);
-  adc.inject(1023);
-  adc.inject(1023);
+  adc.setScript({1023, 1023, 1023, rawFor(20.0f)});
   for (int i = 0; i < 3; ++i) ir.update(t += 10000);
   CHECK(ir.status() == Status::SensorAbsent);
   CHECK(ir.spreadRaw() > 500);
 }
 
 TEST_CASE("SharpIr: statuses follow the filtered reading") {
-  ScriptedAnalog adc;
-  SharpIr<ScriptedAnalog> ir(adc);
+  FakeAnalog adc;
+  SharpIr<FakeAnalog> ir(adc);
   ir.begin(0);
-  adc.raw = rawFor(100.0f);
+  adc.setRaw(rawFor(100.0f));
   uint32_t t = run(ir, 0, 200000);
   CHECK(ir.status() == Status::OutOfRange);
   CHECK(ir.distanceCm() == 80.0f);
-  adc.raw = rawFor(7.0f);
+  adc.setRaw(rawFor(7.0f));
   t = run(ir, t, 60000);
   CHECK(ir.status() == Status::TooClose);
-  adc.raw = 0;
+  adc.setRaw(0);
   t = run(ir, t, 60000);
   CHECK(ir.status() == Status::SensorAbsent);
   CHECK(isnan(ir.distanceCm()));
-  adc.raw = rawFor(35.0f);
+  adc.setRaw(rawFor(35.0f));
   t = run(ir, t, 60000);
   CHECK(ir.status() == Status::Ok);
   // A new model applies at once.
@@ -265,9 +243,9 @@ TEST_CASE("SharpIr: statuses follow the filtered reading") {
 }
 
 TEST_CASE("SharpIr: the filtered value is stamped at the middle of its window, across the wrap") {
-  ScriptedAnalog adc;
-  adc.raw = rawFor(30.0f);
-  SharpIr<ScriptedAnalog> ir(adc);
+  FakeAnalog adc;
+  adc.setRaw(rawFor(30.0f));
+  SharpIr<FakeAnalog> ir(adc);
   const uint32_t t0 = 0xFFFFFFFFu - 70000u;  // micros() wraps 17 ms after the first sample
   ir.begin(t0);
   uint32_t t = t0;
