@@ -193,6 +193,8 @@ void servoKey(const Line& l, const std::string& sub, ServoParams& s) {
     s.unitsSeparationCm = one(l, 0, 200);
   } else if (sub == "table_zero_below") {
     s.tableZeroBelow = one(l, 0, 10);
+  } else if (sub == "table_smooth_us") {
+    s.tableSmoothUs = one(l, 0, 200);
   } else if (sub == "dead_band_us") {
     needArgs(l, 2, 2);
     s.deadLowUs = num(l, 0, 500, 2500);

@@ -9,6 +9,24 @@ ServoModel::ServoModel(const ServoParams& p, double wheelRadiusCm, double separa
   // A measured table's quantisation floor (the gyro's last bit inside the dead band) reads as 0.
   for (double& v : p_.tableRate)
     if (std::fabs(v) < p_.tableZeroBelow) v = 0;
+  if (p_.useTable && p_.tableSmoothUs > 0) {
+    const std::vector<double>& x = p_.tablePulseUs;
+    const std::vector<double> y = p_.tableRate;
+    for (size_t i = 0; i < x.size(); ++i) {
+      if (y[i] == 0) continue;
+      double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+      for (size_t j = 0; j < x.size(); ++j) {
+        if (std::fabs(x[j] - x[i]) > p_.tableSmoothUs || (y[j] > 0) != (y[i] > 0) || y[j] == 0) continue;
+        const double u = x[j] - x[i];
+        n += 1, sx += u, sy += y[j], sxx += u * u, sxy += u * y[j];
+      }
+      const double den = n * sxx - sx * sx;
+      // value of the local line at x[i] (u = 0): its intercept; the plain mean if degenerate
+      double v = den > 1e-12 ? (sy * sxx - sx * sxy) / den : sy / n;
+      if ((v > 0) != (y[i] > 0)) v = 0;  // never flip a point across the band
+      p_.tableRate[i] = v;
+    }
+  }
   const double r = p.unitsWheelRadiusCm > 0 ? p.unitsWheelRadiusCm : wheelRadiusCm;
   const double d = p.unitsSeparationCm > 0 ? p.unitsSeparationCm : separationCm;
   switch (p.units) {

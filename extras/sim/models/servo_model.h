@@ -28,6 +28,9 @@ struct ServoParams {
   std::vector<double> tablePulseUs, tableRate;  // sorted by pulse; linear interpolation, clamped
   std::string tableSource;                      // where the table came from (for reports)
   double tableZeroBelow = 0.01;                 // |rate| below this reads as 0 (gyro quantisation)
+  double tableSmoothUs = 0;                     // > 0: local linear fit over +- this many us, each
+                                                // side of the dead band alone (removes the sweep's
+                                                // measurement noise, keeps the band edges)
   double deadLowUs = 1435, deadHighUs = 1507;   // parametric dead band (inclusive)
   double slopeLow = 0.0104, slopeHigh = 0.0104; // |rate| per us at the band edges
   double satLow = 1.8, satHigh = 1.8;           // |rate| far from the band
