@@ -357,12 +357,12 @@ class Mpu6050 {
 
   Status reinit() {
     needReinit_ = false;
-    ++counters_.reinits;
     const Status s = mode_ == ImuMode::RawGyro ? configureRaw() : startDmpReset();
     if (s != Status::Ok) {
       needReinit_ = true;
       return s;
     }
+    ++counters_.reinits;
     lastError_ = Status::DeviceReset;
     return Status::DeviceReset;
   }
