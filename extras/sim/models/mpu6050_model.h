@@ -21,7 +21,7 @@
 //   0x6A USER_CTRL    DMP_EN 7, FIFO_EN 6, DMP_RESET 3, FIFO_RESET 2, SIG_COND_RESET 0 (self-clearing)
 //   0x6B PWR_MGMT_1   DEVICE_RESET 7 (all registers, FIFO and DMP memory lost; reads 0x40 after),
 //                     SLEEP 6 (no samples), CLKSEL [2:0] (0 = internal oscillator, less accurate)
-//   0x6D BANK_SEL, 0x6E MEM_START_ADDR, 0x6F MEM_R_W: 8 banks x 256 bytes of DMP memory; MEM_R_W
+//   0x6D BANK_SEL, 0x6E MEM_START_ADDR, 0x6F MEM_R_W: 16 banks x 256 bytes of DMP memory; MEM_R_W
 //                     reads and writes auto-increment the address, crossing into the next bank
 //   0x70/0x71 DMP_CFG_1/2  program start address (0x0300 -> MotionApps 2.0, 0x0400 -> 6.12)
 //   0x72/0x73 FIFO_COUNT   read H first (H latches L); 0x74 FIFO_R_W pops (empty: last byte again)
@@ -94,7 +94,8 @@ struct Mpu6050Params {
 class Mpu6050Model : public encoderless::fakes::I2cDeviceModel {
  public:
   static constexpr size_t kFifoSize = 1024;
-  static constexpr size_t kDmpMemorySize = 8 * 256;
+  // 16 banks of 256 bytes: room for the 3062-byte 6.12 image (the 2.0 image uses 8 banks).
+  static constexpr size_t kDmpMemorySize = 16 * 256;
   // The DMP stand-in runs only after at least this many bytes were written through MEM_R_W since
   // the last reset (a real image is 1929 or 3062 bytes; writing the rate word alone is no upload).
   static constexpr uint32_t kMinUploadBytes = 256;

@@ -103,13 +103,13 @@ class Mpu6050 {
     return Status::Ok;
   }
 
-  /// DMP mode with a user-supplied MotionApps image (PROGMEM on AVR; length 1..2048 bytes). Checks
+  /// DMP mode with a user-supplied MotionApps image (PROGMEM on AVR; length 1..4096 bytes). Checks
   /// WHO_AM_I and resets the chip, then returns Busy: update() waits out the reset, uploads and
   /// verifies one chunk per call (a 1929-byte image takes 121 calls) and starts the DMP.
   /// Returns Busy, NoDevice, WrongDevice, a bus status or InvalidArgument. update() returns
   /// VerifyFailed if a chunk does not read back identically twice in a row.
   Status beginDmp(uint32_t nowUs, const uint8_t* image, uint16_t length, DmpFirmware firmware) {
-    if (!image || length == 0 || length > 8 * mpu6050::kDmpBankSize) return Status::InvalidArgument;
+    if (!image || length == 0 || length > mpu6050::kDmpMemorySize) return Status::InvalidArgument;
     image_ = image;
     imageLength_ = length;
     firmware_ = firmware;
