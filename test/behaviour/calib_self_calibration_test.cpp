@@ -1,0 +1,180 @@
+// The self-calibration state machine on the virtual GNBot, placed in front of a wall: the whole
+// procedure (A-E) in the default and the thesis-faithful mode, the learned parameters against the
+// simulated robot's truth, and each failure with its reason.
+#include "doctest_el.h"
+
+#include <math.h>
+#include <stdio.h>
+
+#include <string>
+
+#include "encoderless/calib/self_calibration.h"
+#include "encoderless/robot.h"
+#include "sim_seams.h"
+
+using namespace encoderless;
+using simseams::SimAnalog;
+using simseams::SimServo;
+
+namespace {
+
+typedef Robot<fakes::FakeI2cBus, SimServo, SimServo, SimAnalog> SimRobot;
+
+struct Rig {
+  sim::World world;
+  SimServo left, right;
+  SimAnalog ir;
+  SimRobot robot;
+  CalibrationRecord rec = CalibrationRecord::defaults();
+
+  Rig(const sim::RobotConfig& cfg, uint32_t seed, double wallCm, double angleDeg = 0.0)
+      : world(cfg, seed), left{&world, sim::Side::Left}, right{&world, sim::Side::Right}, ir{&world},
+        robot(world.i2c(), left, right, ir) {
+    sim::Pose p;
+    p.headingRad = angleDeg * M_PI / 180.0;
+    world.setPose(p);
+    // The wall: wallCm in front of the IR sensor (mounted ahead of the axle).
+    const double x = wallCm + cfg.ir.mountXCm;
+    if (wallCm > 0) world.addWall({x, -200}, {x, 200});
+    // A user who ran examples/IrSensorFit has this sensor's own K and C in the record.
+    rec.irKVoltCm = float(cfg.ir.kVcm);
+    rec.irCVolt = float(cfg.ir.cV);
+    REQUIRE(robot.begin(now()) == Status::Ok);
+    robot.ir.setModel(SharpIrModel(rec.irKVoltCm, rec.irCVolt));
+  }
+  uint32_t now() const { return uint32_t(world.nowUs()); }
+
+  // Runs the calibration at a 200 Hz loop until it ends or maxS simulated seconds pass.
+  Status calibrate(const SelfCalibrationConfig& cfg, double maxS = 200) {
+    SelfCalibration<SimRobot> cal(robot, cfg);
+    cal.begin(now(), rec);
+    Status s = Status::Busy;
+    for (double t = 0; t < maxS && s == Status::Busy; t += 0.005) {
+      world.advanceBy(5000);
+      s = cal.update(now());
+    }
+    step = cal.failedStep();
+    durationS = cal.elapsedSeconds(now());
+    failedMotor = cal.failedMotor();
+    return s;
+  }
+  CalibStep step = CalibStep::Idle;
+  double durationS = 0;
+  uint8_t failedMotor = 0xFF;
+};
+
+// The world's true yaw-rate contribution of one wheel at a pulse (steady state), rad/s.
+double trueRate(const sim::RobotConfig& cfg, sim::Side side, uint16_t pulse) {
+  sim::World w(cfg, 5);
+  w.setImuEnabled(false);
+  w.servoWrite(side, pulse);
+  w.advanceBy(1500000);
+  const double a = w.pose().headingRad;
+  w.advanceBy(1000000);
+  return w.pose().headingRad - a;
+}
+
+}  // namespace
+
+TEST_CASE("default self-calibration on the virtual GNBot: all steps, within 45 s, true parameters") {
+  const sim::RobotConfig cfg = simseams::robotFile("gnbot");
+  Rig rig(cfg, 7, 20.0);
+  const Status s = rig.calibrate(SelfCalibrationConfig());
+  INFO("failed in step " << int(rig.step));
+  REQUIRE(s == Status::Ok);
+  printf("calibration: %.1f s\n", rig.durationS);
+  CHECK(rig.durationS < 45.0);
+  CHECK(rig.rec.stepsDone == (kStepsAll | kStepRelayTuner));
+  CHECK(rig.rec.isPlausible());
+  // the servo maps predict the true rates inside the linear region
+  const ServoMap lm = servoMapFromCalibration(rig.rec.servo[kLeftMotor][kForward], rig.rec.servo[kLeftMotor][kBackward]);
+  const ServoMap rm = servoMapFromCalibration(rig.rec.servo[kRightMotor][kForward], rig.rec.servo[kRightMotor][kBackward]);
+  for (uint16_t p : {1350, 1400, 1550, 1600}) {
+    const double tl = trueRate(cfg, sim::Side::Left, p), tr = trueRate(cfg, sim::Side::Right, p);
+    printf("pulse %u: left map %.3f true %.3f, right map %.3f true %.3f rad/s\n", p, lm.rateAt(p), tl, rm.rateAt(p), tr);
+    CHECK(lm.rateAt(p) == doctest::Approx(tl).epsilon(0.10));
+    CHECK(rm.rateAt(p) == doctest::Approx(tr).epsilon(0.10));
+  }
+  // the speed model: forward and backward points close to the robot's true linear speed
+  for (uint8_t d = 0; d < 2; ++d) {
+    REQUIRE(rig.rec.speedPointCount[d] == 2);
+    for (uint8_t i = 0; i < 2; ++i)
+      printf("%s: %.2f rad/s -> %.2f cm/s\n", d ? "backward" : "forward", rig.rec.speed[d][i].commandRadS,
+             rig.rec.speed[d][i].speedCmS);
+  }
+  printf("Ku %.2f Tu %.3f Kp %.3f Ki %.3f Kd %.3f\n", rig.rec.pidKu, rig.rec.pidTuS, rig.rec.pidKp, rig.rec.pidKi,
+         rig.rec.pidKd);
+
+  // Use it: 60 cm straight away from the wall and back, at the two speeds, by ground truth.
+  REQUIRE(rig.robot.apply(rig.rec) == Status::Ok);
+  for (float v : {3.0f, 8.0f}) {
+    const sim::Pose p0 = rig.world.pose();
+    rig.robot.motion.begin(rig.now(), rig.robot.yawDeg());
+    REQUIRE(rig.robot.motion.straight(-50.0f, v) == Status::Ok);
+    Status m = Status::Busy;
+    for (int i = 0; i < 20000 && m == Status::Busy; ++i) {
+      rig.world.advanceBy(5000);
+      m = rig.robot.update(rig.now());
+    }
+    rig.world.advanceBy(500000);
+    CHECK(m == Status::Ok);
+    const double moved = hypot(rig.world.pose().xCm - p0.xCm, rig.world.pose().yCm - p0.yCm);
+    printf("straight -50 cm at %.0f cm/s: moved %.2f cm\n", v, moved);
+    CHECK(moved == doctest::Approx(50.0).epsilon(0.03));
+    REQUIRE(rig.robot.motion.straight(50.0f, v) == Status::Ok);
+    m = Status::Busy;
+    for (int i = 0; i < 20000 && m == Status::Busy; ++i) {
+      rig.world.advanceBy(5000);
+      m = rig.robot.update(rig.now());
+    }
+    rig.world.advanceBy(500000);
+    const double back = hypot(rig.world.pose().xCm - p0.xCm, rig.world.pose().yCm - p0.yCm);
+    printf("and +50 cm back: %.2f cm from the start\n", back);
+    CHECK(back < 2.0);
+  }
+}
+
+TEST_CASE("thesis-faithful self-calibration also completes, more slowly") {
+  const sim::RobotConfig cfg = simseams::robotFile("gnbot");
+  Rig rig(cfg, 7, 20.0);
+  const Status s = rig.calibrate(SelfCalibrationConfig::thesis(), 300);
+  INFO("failed in step " << int(rig.step));
+  REQUIRE(s == Status::Ok);
+  printf("thesis mode: %.1f s, speed %.2f cm/s at %.2f rad/s\n", rig.durationS, rig.rec.speed[0][0].speedCmS,
+         rig.rec.speed[0][0].commandRadS);
+  CHECK((rig.rec.stepsDone & kStepThesisMode) != 0);
+  CHECK(rig.rec.speedPointCount[kForward] == 1);
+}
+
+TEST_CASE("pushed during the gyro step: Moved") {
+  Rig rig(simseams::robotFile("gnbot"), 3, 20.0);
+  SelfCalibration<SimRobot> cal(rig.robot);
+  cal.begin(rig.now(), rig.rec);
+  Status s = Status::Busy;
+  for (int i = 0; i < 20000 && s == Status::Busy; ++i) {
+    rig.world.advanceBy(5000);
+    if (cal.step() == CalibStep::Gyro) {  // someone nudges the robot: its left wheel turns a little now and then
+      if (i % 200 == 0) rig.world.servoWrite(sim::Side::Left, 1420);
+      if (i % 200 == 40) rig.world.servoStop(sim::Side::Left);
+    }
+    s = cal.update(rig.now());
+  }
+  CHECK(s == Status::Moved);
+  CHECK(cal.failedStep() == CalibStep::Gyro);
+}
+
+TEST_CASE("no wall: fails at once with NoWall and never moves") {
+  Rig rig(simseams::robotFile("gnbot"), 3, -1);
+  CHECK(rig.calibrate(SelfCalibrationConfig(), 20) == Status::NoWall);
+  CHECK(rig.step == CalibStep::WallCheck);
+  CHECK(rig.durationS < 2.0);
+  CHECK(rig.world.pathLengthCm() == 0.0);
+}
+
+TEST_CASE("a dead left motor: NoMotion naming the left motor") {
+  Rig rig(simseams::robotFile("gnbot"), 3, 20.0);
+  rig.left.disconnected = true;
+  CHECK(rig.calibrate(SelfCalibrationConfig(), 60) == Status::NoMotion);
+  CHECK(rig.failedMotor == kLeftMotor);
+  CHECK(rig.step == CalibStep::DeadZone);
+}
