@@ -55,7 +55,8 @@ class RestCalibration {
     ++segN_;
     segS_ += dtS;
     windowS_ += dtS;
-    if (segS_ >= cfg_.windowS / float(kSegments)) endSegment();
+    // Half a sample of slack: float sums of the period land just below the segment length.
+    if (segS_ + 0.5f * dtS >= cfg_.windowS / float(kSegments)) endSegment();
   }
 
   /// Checks the timeout (host time). Returns Busy, Ok, Moved, Timeout or Aborted; NotStarted before start().
