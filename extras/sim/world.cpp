@@ -35,14 +35,17 @@ World::World(const RobotConfig& robot, uint32_t seed) : cfg_(robot), stepUs_(rob
   pose_.headingRad = degToRad(cfg_.startHeadingDeg);
   const double dt = stepUs_ * 1e-6;
   if (cfg_.surface.slip > 0) {
-    slipA_ = std::exp(-dt / cfg_.surface.slipTimeS);
+    slipA_ = std::exp(-dt * kSlipSteps / cfg_.surface.slipTimeS);
     slipB_ = cfg_.surface.slip * std::sqrt(1 - slipA_ * slipA_);
     slip_[0] = cfg_.surface.slip * norm_(rng_);
     slip_[1] = cfg_.surface.slip * norm_(rng_);
   }
 }
 
-void World::addWall(Vec2 a, Vec2 b) { walls_.push_back(Segment{a, b}); }
+void World::addWall(Vec2 a, Vec2 b) {
+  walls_.push_back(Segment{a, b});
+  clearanceCm_ = -1;
+}
 
 void World::addArena(double x0, double y0, double x1, double y1) {
   addWall({x0, y0}, {x1, y0});
@@ -54,7 +57,8 @@ void World::addArena(double x0, double y0, double x1, double y1) {
 void World::record(TruthRecorder* r, uint32_t periodUs) {
   rec_ = r;
   recPeriodUs_ = periodUs ? periodUs : 1;
-  nextRecUs_ = physUs_;
+  nextRecUs_ = physUs_ + recPeriodUs_;
+  if (rec_) rec_->add(TruthSample{physUs_ * 1e-6, pose_.xCm, pose_.yCm, pose_.headingRad, ground_[0], ground_[1]});
 }
 
 RayHit World::irBeam() const {
@@ -85,10 +89,12 @@ void World::stepPhysics(double dt) {
   double g[2] = {servo_[0].wheelRadS() * cfg_.leftWheelRadiusCm * sf.speedFactor,
                  servo_[1].wheelRadS() * cfg_.rightWheelRadiusCm * sf.speedFactor};
   if (sf.slip > 0) {
-    for (int i = 0; i < 2; ++i) {
-      slip_[i] = slipA_ * slip_[i] + slipB_ * norm_(rng_);
-      g[i] *= 1 + slip_[i];
+    if (--slipCountdown_ <= 0) {
+      slipCountdown_ = kSlipSteps;
+      for (int i = 0; i < 2; ++i) slip_[i] = slipA_ * slip_[i] + slipB_ * norm_(rng_);
     }
+    g[0] *= 1 + slip_[0];
+    g[1] *= 1 + slip_[1];
   }
   double v = 0.5 * (g[0] + g[1]);
   double w = (g[1] - g[0]) / cfg_.separationCm;
@@ -116,7 +122,15 @@ void World::stepPhysics(double dt) {
   const double nx = pose_.xCm + v * dt * sinc * std::cos(mid);
   const double ny = pose_.yCm + v * dt * sinc * std::sin(mid);
   touching_ = false;
-  if (!walls_.empty() && cfg_.bodyRadiusCm > 0 && bodyHitsWall(nx, ny)) {
+  const double stepCm = std::fabs(v * dt * sinc);
+  if (clearanceCm_ >= 0) clearanceCm_ -= stepCm;
+  if (!walls_.empty() && cfg_.bodyRadiusCm > 0 && clearanceCm_ < 0) {
+    // Distance from the body to the nearest wall; no test is needed until the robot has travelled it.
+    double dMin = 1e30;
+    for (const Segment& s : walls_) dMin = std::min(dMin, distanceToSegment({nx, ny}, s));
+    clearanceCm_ = dMin - cfg_.bodyRadiusCm - 2 * stepCm;
+  }
+  if (clearanceCm_ < 0 && !walls_.empty() && cfg_.bodyRadiusCm > 0 && bodyHitsWall(nx, ny)) {
     // Blocked unless the move takes the body out of the wall it overlaps.
     double dOld = 1e30, dNew = 1e30;
     for (const Segment& s : walls_) {

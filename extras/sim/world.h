@@ -48,9 +48,15 @@ class World {
   void addWall(Vec2 a, Vec2 b);
   /// Four walls around the rectangle [xMin, xMax] x [yMin, yMax].
   void addArena(double xMinCm, double yMinCm, double xMaxCm, double yMaxCm);
-  void clearWalls() { walls_.clear(); }
+  void clearWalls() {
+    walls_.clear();
+    clearanceCm_ = -1;
+  }
   const std::vector<Segment>& walls() const { return walls_; }
-  void setPose(const Pose& p) { pose_ = p; }
+  void setPose(const Pose& p) {
+    pose_ = p;
+    clearanceCm_ = -1;
+  }
   const Pose& pose() const { return pose_; }
 
   // --- actuators ---
@@ -93,7 +99,8 @@ class World {
   uint64_t blockedSteps() const { return blocked_; }
   bool touchingWall() const { return touching_; }
 
-  /// Record a ground-truth sample every periodUs (nullptr stops). The recorder must outlive it.
+  /// Record a ground-truth sample now and every periodUs after (nullptr stops). The recorder must
+  /// outlive the recording.
   void record(TruthRecorder* r, uint32_t periodUs = 10000);
 
  private:
@@ -113,10 +120,14 @@ class World {
   double omega_ = 0, v_ = 0, ground_[2] = {0, 0}, path_ = 0;
   uint64_t blocked_ = 0;
   bool touching_ = false;
-  // surface slip: one Ornstein-Uhlenbeck process per wheel
+  // surface slip: one Ornstein-Uhlenbeck process per wheel, updated every kSlipSteps steps
+  static const int kSlipSteps = 10;
   std::mt19937_64 rng_;
   std::normal_distribution<double> norm_{0.0, 1.0};
   double slip_[2] = {0, 0}, slipA_ = 0, slipB_ = 0;
+  int slipCountdown_ = 0;
+  // walls: distance the body may travel before the collision test has to look again
+  double clearanceCm_ = -1;
   // caster swivel on direction reversal
   int lastDir_ = 0;
   double flipLeftRad_ = 0, flipRateRadS_ = 0;
