@@ -25,6 +25,10 @@ struct ToyRobot {
     MixResult m = {0, 0, forwardRadS, yawRateDps, 1.0f, false, false, true};
     if (yawRateDps > maxYawDps) m.yawRateDps = maxYawDps, m.yawSaturated = true;
     if (yawRateDps < -maxYawDps) m.yawRateDps = -maxYawDps, m.yawSaturated = true;
+    // the two contributions, as the Mixer forms them: left = y - c, right = y + c
+    const float y = 0.5f * degToRad(m.yawRateDps);
+    m.leftRadS = y - forwardRadS;
+    m.rightRadS = y + forwardRadS;
     cmdSpeed = forwardRadS * cmPerRad;
     cmdYaw = m.yawRateDps;
     return m;
@@ -108,6 +112,28 @@ TEST_CASE("turns are absolute: four 90 degree turns end at 360 and a square clos
   CHECK(r.robot.yawDeg == doctest::Approx(360.0).epsilon(0.005));
   CHECK(hypot(r.robot.x, r.robot.y) < 1.0);
   CHECK(r.planner.targetHeadingDeg() == doctest::Approx(360.0f));
+}
+
+TEST_CASE("turns go the commanded way round, however large") {
+  for (float deg : {270.0f, -200.0f, 360.0f, 180.0f}) {
+    CAPTURE(deg);
+    Rig r;
+    double minYaw = 0, maxYaw = 0;
+    REQUIRE(r.planner.turn(deg) == Status::Ok);
+    Status s = Status::Busy;
+    for (int i = 0; i < 6000 && s == Status::Busy; ++i) {
+      r.robot.step(0.005);
+      r.now += 5000;
+      s = r.planner.update(r.now, float(r.robot.yawDeg));
+      minYaw = fmin(minYaw, r.robot.yawDeg);
+      maxYaw = fmax(maxYaw, r.robot.yawDeg);
+    }
+    CHECK(s == Status::Ok);
+    CHECK(r.robot.yawDeg == doctest::Approx(deg).epsilon(0.01));
+    // never set off the other way round
+    if (deg > 0) CHECK(minYaw > -2.0);
+    else CHECK(maxYaw < 2.0);
+  }
 }
 
 TEST_CASE("a circle is one 360 degree arc over pi*D") {

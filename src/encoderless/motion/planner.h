@@ -73,7 +73,8 @@ class MotionPlanner {
 
   /// Drive `cm` (negative = backward) at `cmPerS` (0: the cruise speed), holding the heading.
   Status straight(float cm, float cmPerS = 0.0f) { return push(SegmentKind::Straight, cm, cmPerS, 0.0f, 0.0f, 0.0f); }
-  /// Turn in place by `deg` (CCW positive) relative to the current heading target.
+  /// Turn in place by `deg` (CCW positive, any size: 270 turns 270 deg CCW, 360 a full turn)
+  /// relative to the current heading target. Relies on the yaw given to update() being continuous.
   Status turn(float deg) { return push(SegmentKind::Turn, 0.0f, 0.0f, deg, 0.0f, 0.0f); }
   /// Drive `cm` while the heading turns by `deg`, the target interpolated along the distance.
   Status arc(float cm, float deg, float cmPerS = 0.0f) { return push(SegmentKind::Arc, cm, cmPerS, deg, 0.0f, 0.0f); }
@@ -245,13 +246,17 @@ class MotionPlanner {
 
   Status updateTurn(float dtS, float yawDeg, uint32_t nowUs) {
     currentTarget_ = startTarget_ + seg_.headingDeltaDeg;
-    const float err = absOf(angleDiffDeg(currentTarget_, yawDeg));
+    // The yaw is continuous, so the rotation still to go is the plain difference: turn(270) turns
+    // 270 deg CCW and turn(360) a full circle, where a wrapped error would take the short way or
+    // see nothing to do. The PID gets a target at most 170 deg ahead, which it drives toward.
+    const float togo = currentTarget_ - yawDeg;
+    const float err = absOf(togo);
     const uint32_t stepUs = secondsToUs(dtS);
     settleUs_ = (err < cfg_.turnToleranceDeg && absOf(rateDps_) < cfg_.turnRateToleranceDps) ? settleUs_ + stepUs : 0;
     if (settleUs_ >= secondsToUs(cfg_.turnSettleS)) return finish(nowUs);
     stallUs_ = (err > cfg_.stallErrorDeg && absOf(rateDps_) < cfg_.stallRateDps) ? stallUs_ + stepUs : 0;
     if (stallUs_ >= secondsToUs(cfg_.stallTimeS)) return fail(Status::Stalled);
-    command(0.0f, 0.0f, dtS, yawDeg);
+    command(0.0f, 0.0f, dtS, yawDeg, yawDeg + clamp(togo, -170.0f, 170.0f));
     return Status::Busy;
   }
 
@@ -265,14 +270,22 @@ class MotionPlanner {
     return Status::Busy;
   }
 
-  // Heading PID plus feed-forward; the speed actually kept by the mixer is what gets integrated.
+  // Heading PID plus feed-forward. What gets integrated is the speed of what the mixer actually
+  // gave each wheel: the model is per wheel (a wheel at command c rolls at speedCmS(c)), and the
+  // robot moves at the mean of its wheels. While turning, the wheels run at c - y and c + y, and on
+  // a curved servo response their mean speed is not the speed at c (5 % off on a 30 cm circle with
+  // the GNBot's measured curve), so integrating speedCmS(c) would misjudge every arc.
   void command(float signedSpeedCmS, float feedForwardDps, float dtS, float yawDeg) {
-    const float corr = pid_.updateHeading(currentTarget_, yawDeg, dtS, lastSaturated_);
+    command(signedSpeedCmS, feedForwardDps, dtS, yawDeg, currentTarget_);
+  }
+  void command(float signedSpeedCmS, float feedForwardDps, float dtS, float yawDeg, float pidTargetDeg) {
+    const float corr = pid_.updateHeading(pidTargetDeg, yawDeg, dtS, lastSaturated_);
     const float forwardRadS = speed_.commandRadS(signedSpeedCmS);
     const MixResult m = motors_.drive(forwardRadS, feedForwardDps + corr);
     lastSaturated_ = m.yawSaturated;
     speedCmS_ = signedSpeedCmS;
-    lastSpeedCmS_ = speed_.speedCmS(m.forwardRadS);
+    // The left wheel rolls forward for a negative contribution (mixer: left = y - c, right = y + c).
+    lastSpeedCmS_ = 0.5f * (speed_.speedCmS(-m.leftRadS) + speed_.speedCmS(m.rightRadS));
   }
 
   Status finish(uint32_t nowUs) {
