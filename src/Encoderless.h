@@ -25,6 +25,8 @@
 #include "encoderless/motion/motion.h"
 #include "encoderless/calib/calibration_record.h"
 #include "encoderless/calib/calibration_store.h"
+#include "encoderless/calib/calibration_report.h"
+#include "encoderless/calib/self_calibration.h"
 #include "encoderless/robot.h"
 
 // Arduino adapters, only on an Arduino build (the host tests and the simulator use fakes or models
