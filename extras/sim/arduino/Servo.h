@@ -1,0 +1,37 @@
+// Native Servo with the Arduino Servo API over sim::Board::servoWrite/servoStop: attach() starts
+// 50 Hz pulses on the pin (1500 µs until written, as the Arduino library), writeMicroseconds()
+// clamps to [min, max], write() below MIN_PULSE_WIDTH is an angle 0..180 mapped onto [min, max],
+// detach() stops the pulses. Free in simulated time.
+#ifndef ARDUINO_SIM_SERVO_H
+#define ARDUINO_SIM_SERVO_H
+
+#include "Arduino.h"
+
+#define MIN_PULSE_WIDTH 544
+#define MAX_PULSE_WIDTH 2400
+#define DEFAULT_PULSE_WIDTH 1500
+#define REFRESH_INTERVAL 20000
+#define MAX_SERVOS 48
+#define INVALID_SERVO 255
+
+class Servo {
+ public:
+  Servo();
+  uint8_t attach(int pin);
+  uint8_t attach(int pin, int minUs, int maxUs);
+  void detach();
+  void write(int value);
+  void writeMicroseconds(int us);
+  int read();
+  int readMicroseconds();
+  bool attached();
+
+ private:
+  uint8_t channel_;
+  uint8_t pin_ = 0;
+  bool attached_ = false;
+  uint16_t minUs_ = MIN_PULSE_WIDTH, maxUs_ = MAX_PULSE_WIDTH;
+  uint16_t pulseUs_ = DEFAULT_PULSE_WIDTH;
+};
+
+#endif  // ARDUINO_SIM_SERVO_H

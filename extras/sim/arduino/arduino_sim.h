@@ -1,0 +1,103 @@
+// Control side of the native Arduino runtime: which sim::Board the Arduino API talks to, the cost
+// model that makes simulated time pass, and the runner that calls a sketch's setup() and loop()
+// until a simulated-time limit or a stop condition. Host-only, C++17.
+//
+//   sim::Board& board = ...;             // the virtual robot (sim::RobotBoard) or a test board
+//   arduino_sim::RunOptions opt;
+//   opt.seconds = 60;                    // simulated seconds
+//   arduino_sim::RunResult r = arduino_sim::run(board, setup, loop, opt);
+//
+// Everything that takes time in the Arduino API goes through spend(), which moves the board
+// with Board::advanceTo(); spend() is also where a run is stopped (time limit, stop request),
+// by throwing StopSketch, which unwinds out of setup()/loop() wherever the sketch is waiting.
+#ifndef ARDUINO_SIM_ARDUINO_SIM_H
+#define ARDUINO_SIM_ARDUINO_SIM_H
+
+#include <stdint.h>
+
+#include <functional>
+#include <stdexcept>
+#include <string>
+
+#include "../board.h"
+
+namespace arduino_sim {
+
+/// Simulated cost of each Arduino call (µs unless said). Defaults are figures for a 16 MHz AVR.
+struct Costs {
+  uint32_t clockReadUs = 4;      ///< micros() / millis(): about 4 µs of interrupt-locked code on AVR
+  uint32_t microsResolutionUs = 4;  ///< micros() returns multiples of this (4 µs at 16 MHz)
+  uint32_t digitalIoUs = 4;      ///< pinMode / digitalRead / digitalWrite (~3.5 µs on AVR)
+  uint32_t analogReadUs = 112;   ///< 13 ADC clocks at 125 kHz plus set-up
+  uint32_t loopCallUs = 1;       ///< the core's main() between two loop() calls
+  uint32_t serialCallUs = 1;     ///< Serial.available() / read() / peek()
+  uint32_t i2cByteExtraNs = 2500;  ///< per I2C byte on top of 9 bit times (TWI interrupt work)
+  uint32_t eepromWriteUs = 3400; ///< one EEPROM byte programmed
+  bool serialTiming = true;      ///< Serial output drains at the baud rate (false: free)
+};
+
+/// Thrown by spend() to end a run (time limit reached or stop requested). Not an error.
+struct StopSketch {
+  std::string reason;
+};
+
+/// Thrown when the sketch would hang forever on real hardware (e.g. a stuck I2C bus with no
+/// Wire timeout). The run ends with RunResult::halted set and the reason.
+struct SketchHalted : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// Attach the runtime to a board and reset its state (pins, Serial, Wire, random seed, costs are
+/// kept). run() does this itself.
+void begin(sim::Board& board);
+/// Detach (the Arduino API then has no board; any call that needs one throws std::logic_error).
+void end();
+bool attached();
+sim::Board& board();
+Costs& costs();
+
+/// Let `us` microseconds of simulated time pass (through Board::advanceTo). Throws StopSketch when
+/// the run's time limit is reached or a stop was requested.
+void spend(uint64_t us);
+/// Advance to an absolute simulated time (no-op if already past).
+void spendUntil(uint64_t simUs);
+/// Simulated time now, µs since power-up (64-bit, never wraps).
+uint64_t nowUs();
+/// Added to the simulated time for micros()/millis() only, so a sketch can be run close to the
+/// uint32_t wrap of micros() (e.g. 0xFFFFFFFF - 5e6 wraps 5 s into the run).
+void setMicrosOffset(uint32_t offsetUs);
+
+/// Ask the current run to end at the sketch's next time-consuming call.
+void requestStop(const std::string& reason);
+bool stopRequested();
+
+/// Everything the sketch printed since the run started (also sent to Board::serialWrite).
+const std::string& serialOutput();
+
+/// Counts calls of spend() (atomically): a watchdog in another thread sees from it whether the
+/// sketch still calls into the Arduino API, i.e. whether simulated time can still pass.
+uint64_t progressCount();
+
+struct RunOptions {
+  double seconds = 10.0;        ///< simulated-time limit (from the start of the run)
+  uint64_t maxLoops = 0;        ///< stop after this many loop() calls (0 = no limit)
+  std::string untilOutput;      ///< stop once the sketch has printed this text ("" = never)
+  std::function<bool()> stopWhen;   ///< checked after every loop() and at every spend()
+  std::function<void()> afterLoop;  ///< called after every loop() (e.g. to sample the world)
+  bool keepCosts = true;        ///< false: reset costs() to the defaults
+};
+
+struct RunResult {
+  uint64_t loops = 0;           ///< completed loop() calls
+  uint64_t simUs = 0;           ///< simulated time at the end
+  bool timeLimit = false;       ///< ended by the seconds limit
+  bool halted = false;          ///< ended by SketchHalted (the sketch would hang on hardware)
+  std::string reason;           ///< why it ended
+};
+
+/// Runs setup() then loop() repeatedly on the board until a limit or stop condition. Never sleeps.
+RunResult run(sim::Board& board, void (*setupFn)(), void (*loopFn)(), const RunOptions& options);
+
+}  // namespace arduino_sim
+
+#endif  // ARDUINO_SIM_ARDUINO_SIM_H
