@@ -5,7 +5,8 @@
 # board: TWI (WHO_AM_I with a repeated start, a register write, NACK from an empty address), ADC
 # counts read back exactly, a driven button input, the harness's pulse measurement against
 # cycle-counted pulses, the Servo library's pulses against the commanded widths, servo stop after
-# detach, and EEPROM persisted across two runs. One RESULT line per check.
+# detach, and EEPROM persisted across two runs; then the probe on the virtual robot. One RESULT line
+# per check.
 set -uo pipefail
 ROOT="${EL_ROOT:?run through test/run}"
 export EL_FIRMWARE_BUILD="$EL_BUILD/firmware"
@@ -13,6 +14,13 @@ B="$EL_FIRMWARE_BUILD/smoke"
 rm -rf "$B"
 mkdir -p "$B"
 RUN="$ROOT/extras/firmware/run"
+# The simulator library that stage 10 just built from this tree, if it is newer than its sources.
+sim_lib="$EL_BUILD/native/sim/libencoderless_sim.a"
+newer="$( { find "$ROOT/extras/sim" -maxdepth 1 -newer "$sim_lib"; find "$ROOT/extras/sim/models" "$ROOT/extras/sim/fidelity" \
+  "$ROOT/src" "$ROOT/test/fakes" -newer "$sim_lib"; } 2>/dev/null | head -1)"
+if [ -f "$sim_lib" ] && [ -z "$newer" ]; then
+  export EL_SIM_PREBUILT="$sim_lib"
+fi
 
 pass() { echo "RESULT PASS $1"; }
 fail() { echo "RESULT FAIL $1: $2"; }
@@ -77,9 +85,9 @@ for board in mega uno; do
   fi
 
   # ADC: the board answered 5, 102, 199, ... (step 97); the sketch must read exactly those counts.
-  want="$(awk 'BEGIN { for (k = 0; k < 8; ++k) printf "%s%d", (k ? "," : ""), (5 + 97 * k) % 1024 }')"
-  got="$(sed -n 's/^adc=//p' "$u")"
-  if [ "$got" = "$want" ] && [ "$(stat "$s" adc_conversions)" = 8 ]; then
+  want="$(awk 'BEGIN { for (k = 0; k < 9; ++k) printf "%s%d", (k ? "," : ""), (5 + 97 * k) % 1024 }')"
+  got="$(sed -n 's/^adc=//p' "$u"),$(sed -n 's/^adc_later=//p' "$u")"
+  if [ "$got" = "$want" ] && [ "$(stat "$s" adc_conversions)" = 9 ]; then
     pass "firmware:adc@$board"
   else
     fail "firmware:adc@$board" "read '$got', board answered '$want' ($(stat "$s" adc_conversions) conversions)"
@@ -122,6 +130,19 @@ for board in mega uno; do
   else
     fail "firmware:eeprom-persist@$board" "boots printed '$b1' then '$b2' (expected 1 then 2)"
   fi
-  echo "    $board: $mhz simulated MHz (HelloEncoderless)"
+  # The same sketch on the virtual robot (extras/sim, default gnbot) 30 cm from a wall: WHO_AM_I from
+  # the MPU6050 register model, the IR ranger on A0, the measured pulses driving the servo models.
+  out="$B/probe-$board-robot"
+  "$RUN" HarnessProbe --board "$board" --quiet-build --seconds 3 --until "probe done" \
+    --wall 30,-50,30,50 --stats "$out.stats" >"$out.uart" 2>"$out.err"
+  rc=$?
+  x="$(stat "$out.stats" truth_x_cm)" adc="$(sed -n 's/^adc_later=//p' "$out.uart")"
+  if [ $rc -eq 0 ] && grep -qx "whoami=0x68" "$out.uart" && awk -v x="$x" -v a="$adc" 'BEGIN { exit !(x > 3 && x < 30 && a > 100 && a < 900) }'; then
+    pass "firmware:robot@$board"
+  else
+    sed 's/^/    /' "$out.err" | tail -5
+    fail "firmware:robot@$board" "exit $rc, $(grep whoami "$out.uart"), robot moved to x=$x cm (expected 3..30), IR read '$adc' (expected 100..900)"
+  fi
+  echo "    $board: $mhz simulated MHz (HelloEncoderless); on the robot: x $x cm after 1.1 s, IR $adc counts"
 done
 exit 0

@@ -390,6 +390,7 @@ void AvrHarness::onTwi(uint32_t msgValue) {
 
 uint64_t AvrHarness::onTick(uint64_t when) {
   advanceWorld();
+  if (opt_.onTick) opt_.onTick(usNow());
   const uint64_t c = avr_->cycle;
   const uint64_t stopAfter = uint64_t(45000) * (avr_->frequency / 1000000u);  // > 2 frames of 20 ms
   for (auto* w : watches_) {

@@ -9,6 +9,7 @@
 
 #include <stdint.h>
 
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -37,6 +38,7 @@ struct HarnessOptions {
   bool echoUart = true;             // print UART lines on stdout
   uint32_t tickUs = 250;            // period of the world/input/servo-timeout tick
   std::string pulsesCsv;            // every servo pulse as time_s,pin,width_us ("" = none)
+  std::function<void(uint64_t nowUs)> onTick;  // called every tick after the world advanced
 };
 
 /// Pulse widths seen on one servo pin.

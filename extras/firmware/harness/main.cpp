@@ -15,6 +15,7 @@
 #include "test_board.h"
 #ifdef EL_HAVE_ROBOT_BOARD
 #include "robot_board_factory.h"
+#include "robot_config.h"
 #endif
 
 namespace {
@@ -36,7 +37,11 @@ void usage() {
       "  --stats FILE            write key=value results\n"
       "  --pulses-csv FILE       write every servo pulse (time_s,pin,width_us)\n"
       "  --tick-us N             world/input tick period (default 250)\n"
-      "  --robot FILE [--seed N] the virtual robot (default board when built with the simulator)\n"
+      "  --robot FILE [--seed N] the virtual robot (default: extras/sim/robots/gnbot.robot); its\n"
+      "                          servo and button pins are the defaults of --servo-pins/--input-pins\n"
+      "     --button-held S      the robot's button is held down for the first S seconds\n"
+      "     --wall X1,Y1,X2,Y2   a wall segment, cm (repeatable); --arena XMIN,YMIN,XMAX,YMAX\n"
+      "     --truth-csv FILE     ground-truth pose every 10 ms\n"
       "  --test-board            a simple board instead: register device at 0x68, scripted ADC\n"
       "     --adc-start N --adc-step N --input-low-until S\n",
       stderr);
@@ -48,6 +53,18 @@ std::vector<uint8_t> parsePins(const std::string& s) {
   std::string item;
   while (std::getline(ss, item, ','))
     if (!item.empty()) v.push_back(uint8_t(atoi(item.c_str())));
+  return v;
+}
+
+std::vector<double> parseNumbers(const std::string& s) {
+  std::vector<double> v;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) v.push_back(atof(item.c_str()));
+  if (v.size() != 4) {
+    fprintf(stderr, "expected four numbers separated by commas: %s\n", s.c_str());
+    exit(1);
+  }
   return v;
 }
 
@@ -84,7 +101,10 @@ int main(int argc, char** argv) {
   bool testBoard = false;
   uint32_t seed = 1;
   uint16_t adcStart = 512, adcStep = 0;
-  double inputLowUntilS = 0;
+  double inputLowUntilS = 0, buttonHeldS = 0;
+  bool servoPinsGiven = false, inputPinsGiven = false;
+  std::vector<std::vector<double>> walls, arenas;
+  std::string truthCsv;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -103,8 +123,12 @@ int main(int argc, char** argv) {
     } else if (a == "--seconds") opt.seconds = atof(next().c_str());
     else if (a == "--until") opt.until = next();
     else if (a == "--eeprom") opt.eepromFile = next();
-    else if (a == "--servo-pins") opt.servoPins = parsePins(next());
-    else if (a == "--input-pins") opt.inputPins = parsePins(next());
+    else if (a == "--servo-pins") opt.servoPins = parsePins(next()), servoPinsGiven = true;
+    else if (a == "--input-pins") opt.inputPins = parsePins(next()), inputPinsGiven = true;
+    else if (a == "--button-held") buttonHeldS = atof(next().c_str());
+    else if (a == "--wall") walls.push_back(parseNumbers(next()));
+    else if (a == "--arena") arenas.push_back(parseNumbers(next()));
+    else if (a == "--truth-csv") truthCsv = next();
     else if (a == "--profile-pins") opt.profilePins = parsePins(next());
     else if (a == "--profile-symbol") opt.profileSymbols.push_back(next());
     else if (a == "--send") opt.sendText = next();
@@ -136,28 +160,49 @@ int main(int argc, char** argv) {
 
   std::unique_ptr<sim::Board> board;
   firmware::TestBoard* tb = nullptr;
+  sim::Board* boardRef = nullptr;
+#ifdef EL_HAVE_ROBOT_BOARD
+  std::unique_ptr<firmware::RobotSetup> robot;
+#endif
   if (testBoard) {
     tb = new firmware::TestBoard;
     tb->adcStart = adcStart;
     tb->adcStep = adcStep;
     tb->inputLowUntilUs = uint64_t(inputLowUntilS * 1e6);
     board.reset(tb);
+    boardRef = tb;
   } else {
 #ifdef EL_HAVE_ROBOT_BOARD
     std::string err;
-    board = firmware::makeRobotBoard(robotFile, seed, &err);
-    if (!board) {
+    if (robotFile.empty()) robotFile = EL_SIM_DIR "/robots/gnbot.robot";
+    robot.reset(new firmware::RobotSetup);
+    if (!firmware::makeRobot(robotFile, seed, robot.get(), &err)) {
       fprintf(stderr, "harness: %s\n", err.c_str());
       return 1;
     }
+    const sim::RobotPins& pins = robot->world->robot().pins;
+    if (!servoPinsGiven) opt.servoPins = {pins.leftServo, pins.rightServo};
+    if (!inputPinsGiven) opt.inputPins = {pins.button};
+    for (const auto& w : walls) robot->world->addWall({w[0], w[1]}, {w[2], w[3]});
+    for (const auto& a : arenas) robot->world->addArena(a[0], a[1], a[2], a[3]);
+    if (!truthCsv.empty()) robot->world->record(&robot->truth, 10000);
+    if (buttonHeldS > 0) {
+      sim::RobotBoard* rb = robot->board.get();
+      rb->setButtonPressed(true);
+      const uint64_t releaseUs = uint64_t(buttonHeldS * 1e6);
+      opt.onTick = [rb, releaseUs](uint64_t nowUs) {
+        if (nowUs >= releaseUs) rb->setButtonPressed(false);
+      };
+    }
+    boardRef = robot->board.get();
 #else
-    (void)seed;
+    (void)seed, (void)buttonHeldS, (void)servoPinsGiven, (void)inputPinsGiven;
     fprintf(stderr, "harness: built without the virtual robot (extras/sim); use --test-board\n");
     return 1;
 #endif
   }
 
-  firmware::AvrHarness h(*board, opt);
+  firmware::AvrHarness h(*boardRef, opt);
   if (!h.load()) return 1;
   firmware::RunResult r = h.run();
 
@@ -186,6 +231,15 @@ int main(int argc, char** argv) {
             (unsigned long long)percentile(s.twiCycles, 0.5), (unsigned long long)percentile(s.highCycles, 1.0));
   }
 
+#ifdef EL_HAVE_ROBOT_BOARD
+  if (robot) {
+    const sim::Pose& p = robot->world->pose();
+    fprintf(stderr, "harness: truth: x %.2f cm, y %.2f cm, heading %.2f deg, path %.1f cm\n", p.xCm, p.yCm,
+            p.headingRad * 180.0 / 3.14159265358979323846, robot->world->pathLengthCm());
+    if (!truthCsv.empty() && !robot->truth.writeCsv(truthCsv))
+      fprintf(stderr, "harness: cannot write %s\n", truthCsv.c_str());
+  }
+#endif
   if (!statsFile.empty()) {
     std::ofstream f(statsFile);
     f << "board=" << firmware::boardName(opt.board) << "\n"
@@ -225,6 +279,15 @@ int main(int argc, char** argv) {
     }
     for (const auto& p : r.profiles) writeProfile(f, "profile" + std::to_string(p.first) + "_", p.second);
     for (const auto& p : r.symbolProfiles) writeProfile(f, "symbol_" + p.first + "_", p.second);
+#ifdef EL_HAVE_ROBOT_BOARD
+    if (robot) {
+      const sim::Pose& p = robot->world->pose();
+      f << "truth_x_cm=" << p.xCm << "\n"
+        << "truth_y_cm=" << p.yCm << "\n"
+        << "truth_heading_deg=" << p.headingRad * 180.0 / 3.14159265358979323846 << "\n"
+        << "truth_path_cm=" << robot->world->pathLengthCm() << "\n";
+    }
+#endif
     if (tb) {
       f << "test_mpu_pwr_mgmt_1=" << int(tb->mpu.regs[0x6B]) << "\n"
         << "test_mpu_writes=" << tb->mpu.writes << "\n";

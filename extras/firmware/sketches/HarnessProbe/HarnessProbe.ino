@@ -91,6 +91,8 @@ void loop() {
     reported = true;
     Serial.print(F("button_later="));
     Serial.println(digitalRead(kButtonPin));
+    Serial.print(F("adc_later="));
+    Serial.println(analogRead(A0));
   }
   if (millis() >= 1000 && left.attached()) {
     left.detach();

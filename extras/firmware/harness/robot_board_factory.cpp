@@ -1,0 +1,19 @@
+#include "robot_board_factory.h"
+
+#include "robot_config.h"
+
+namespace firmware {
+
+bool makeRobot(const std::string& robotFile, uint32_t seed, RobotSetup* out, std::string* err) {
+  try {
+    sim::RobotConfig cfg = sim::loadRobotFile(robotFile);
+    out->world.reset(new sim::World(cfg, seed));
+    out->board.reset(new sim::RobotBoard(*out->world));
+    return true;
+  } catch (const std::exception& e) {
+    *err = e.what();
+    return false;
+  }
+}
+
+}  // namespace firmware
