@@ -71,7 +71,7 @@ UltimateGainSearchConfig searchConfig() {
 
 RelayAutotunerConfig relayConfig() {
   RelayAutotunerConfig c;
-  c.relayRateDps = 100.0f;
+  c.relayRateDps = 65.0f;  // half the full rate, with the default band: 130 deg/s per deg
   return c;
 }
 
@@ -126,6 +126,34 @@ TEST_CASE("relay tuner agrees with the analytic figures and is much faster") {
     CHECK(r.trials == 4);
     CHECK(r.gains.kp == doctest::Approx(0.6f * r.ultimateGain));
   }
+}
+
+TEST_CASE("classic relay with hysteresis: 4d/(pi sqrt(a^2 - h^2)) on an integrator with dead time") {
+  // For K e^{-s theta}/s the relay cycle has the ultimate period 4 theta and a triangular error
+  // whose first harmonic gives Ku = pi / (2 theta) exactly (h = 0); h shifts it by asin(h/a).
+  ToyYaw p(0.06, 0.0, 130.0);
+  double ku, tu;
+  p.analytic(0.01, &ku, &tu);
+  RelayAutotunerConfig c = relayConfig();
+  c.linearBandDeg = 0.0f;
+  c.hysteresisDeg = 0.3f;
+  RelayAutotuner relay(c);
+  relay.begin(0, 0.0f);
+  run(relay, p);
+  const TuningResult r = relay.result();
+  REQUIRE(int(r.status) == int(Status::Ok));
+  MESSAGE("classic relay: Ku " << r.ultimateGain << " (analytic " << ku << "), Tu " << r.ultimatePeriodS << " s (" << tu
+                               << ")");
+  CHECK(fabs(r.ultimateGain / ku - 1.0) < 0.15);
+  CHECK(fabs(r.ultimatePeriodS / tu - 1.0) < 0.15);
+  // the peak amplitude instead of the first harmonic reads Ku about 8/pi^2 = 0.81 times lower
+  RelayAutotunerConfig c2 = c;
+  c2.useFundamental = false;
+  ToyYaw q(0.06, 0.0, 130.0);
+  RelayAutotuner peak(c2);
+  peak.begin(0, 0.0f);
+  run(peak, q);
+  CHECK(peak.result().ultimateGain / r.ultimateGain == doctest::Approx(0.81).epsilon(0.05));
 }
 
 TEST_CASE("gain search copes with heading noise inside its noise band") {
@@ -231,7 +259,7 @@ TEST_CASE("relay tuner: bad configuration, a stalled robot, abort") {
 
   RelayAutotuner r(relayConfig());
   r.begin(0, 0.0f);
-  CHECK(r.update(0, 0.0f) == doctest::Approx(100.0f));  // kicks CCW first
+  CHECK(r.update(0, 0.0f) == doctest::Approx(65.0f));  // kicks CCW first, at the full relay amplitude
   r.abort();
   CHECK(int(r.status()) == int(Status::Aborted));
   CHECK(r.update(10000, 0.0f) == 0.0f);

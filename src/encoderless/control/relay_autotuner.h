@@ -1,10 +1,24 @@
 // Relay auto-tuner (Astrom-Hagglund), faster than the thesis's gain search: the yaw-rate command
-// switches between +d and -d whenever the heading error leaves a hysteresis band +-h around the
-// target, the loop settles into a limit cycle, and after a few cycles
-//   Ku = 4 d / (pi * sqrt(a^2 - h^2)),  Tu = the cycle period,
-// where a is the error amplitude (the square root corrects the describing function for the
-// hysteresis). The first cycle is ignored; amplitude and period are averaged over the rest, the
-// period from both switching directions.
+// is +d or -d by the sign of the heading error, the loop settles into a limit cycle, and after a
+// few cycles Ku comes from the describing function of the relay and Tu from the cycle period. The
+// first cycle is ignored; amplitude and period are averaged over the rest, the period between
+// switches of the same direction (both directions).
+//
+// Two relays:
+//  - with hysteresis (linearBandDeg = 0): switch when the error leaves +-h;
+//      Ku = 4 d / (pi sqrt(a^2 - h^2))   (the square root corrects the magnitude for h).
+//    The hysteresis moves the cycle off the -180 deg crossing by asin(h/a), and in a loop whose
+//    output the servos sample at 50 Hz the cycle locks to a few frames: in the virtual GNBot its Ku
+//    jumped between 50 and 175 (the gain search: 105-113) as h went from 0.1 to 0.5 deg.
+//  - with a proportional band (linearBandDeg = b > 0, the default): the output is d*e/b clamped
+//    to +-d, a saturation, whose describing function is real, so the cycle sits at the -180 deg
+//    crossing; h then only debounces the cycle detection;
+//      Ku = (2 d / (pi b)) (asin(b/a) + (b/a) sqrt(1 - (b/a)^2))   (-> 4 d / (pi a) for a >> b).
+//    The band's slope d/b must be well above Ku (as the search's first gain is): d = half the full
+//    rate and b = 0.5 deg give the slope "full rate at 1 deg". In the virtual GNBot this agreed with
+//    the gain search within 5 % on four robot variants.
+// a is the amplitude of the error's first harmonic over each cycle (what the describing function
+// is defined on), or half the peak-to-peak error with useFundamental = false.
 #ifndef ENCODERLESS_CONTROL_RELAY_AUTOTUNER_H
 #define ENCODERLESS_CONTROL_RELAY_AUTOTUNER_H
 
@@ -20,8 +34,9 @@
 namespace encoderless {
 
 struct RelayAutotunerConfig {
-  float relayRateDps = 0.0f;   ///< relay amplitude d, deg/s of yaw rate (required; ~3/4 of the max)
-  float hysteresisDeg = 0.5f;  ///< h: the error must leave +-h to switch (above the heading noise)
+  float relayRateDps = 0.0f;   ///< relay amplitude d, deg/s of yaw rate (required; half the full rate)
+  float linearBandDeg = 0.5f;  ///< b: proportional band of the relay, deg (0: pure relay with hysteresis)
+  float hysteresisDeg = 0.3f;  ///< h: the error must leave +-h to count (or, with b = 0, to switch)
   uint8_t cycles = 4;          ///< cycles measured after the ignored first one
   uint8_t ignoreCycles = 1;    ///< full cycles left out after the kick (the start-up transient)
   float maxErrorDeg = 60.0f;   ///< abort (OutOfRange) if the error grows past this
@@ -86,7 +101,10 @@ class RelayAutotuner {
       switched(nowUs, false);
     }
     if (done_) return 0.0f;
-    output_ = float(relay_) * cfg_.relayRateDps;
+    // The kick (until the first switch down) is the full +d in either mode.
+    output_ = cfg_.linearBandDeg > 0.0f && haveDown_
+                  ? clamp(cfg_.relayRateDps * e / cfg_.linearBandDeg, -cfg_.relayRateDps, cfg_.relayRateDps)
+                  : float(relay_) * cfg_.relayRateDps;
     return output_;
   }
 
@@ -109,9 +127,14 @@ class RelayAutotuner {
     r.durationS = durationS_;
     r.trials = uint8_t(amplitudes_);
     if (status_ == Status::Ok) {
-      const float a = cfg_.useFundamental ? harmonicSum_ / float(amplitudes_) : r.amplitudeDeg;
-      const float h = cfg_.hysteresisDeg;
-      r.ultimateGain = 4.0f * cfg_.relayRateDps / (kPi * sqrtf(a * a - h * h));
+      const float a = kuAmplitude();
+      const float d = cfg_.relayRateDps, h = cfg_.hysteresisDeg, b = cfg_.linearBandDeg;
+      if (b > 0.0f) {
+        const float q = minOf(b / a, 1.0f);  // a <= b: the cycle stayed inside the band, gain d/b
+        r.ultimateGain = 2.0f * d / (kPi * b) * (asinf(q) + q * sqrtf(1.0f - q * q));
+      } else {
+        r.ultimateGain = 4.0f * d / (kPi * sqrtf(a * a - h * h));
+      }
       r.ultimatePeriodS = periodSumS_ / float(periods_);
     }
     applyRule(r, rule);
@@ -148,10 +171,8 @@ class RelayAutotuner {
     cycleMax_ = -1e30f;
     cycleMin_ = 1e30f;
     if (haveDown_ && cycle_ < 255) ++cycle_;
-    if (amplitudes_ >= cfg_.cycles) {
-      const float a = amplitudeSum_ / float(amplitudes_);
-      finish(a > cfg_.hysteresisDeg && periods_ > 0 ? Status::Ok : Status::NoOscillation);
-    }
+    if (amplitudes_ >= cfg_.cycles)
+      finish(kuAmplitude() > cfg_.hysteresisDeg && periods_ > 0 ? Status::Ok : Status::NoOscillation);
   }
 
   // Fourier moments of the error at the previous cycle's frequency (rectangle rule at the call rate).
@@ -162,6 +183,12 @@ class RelayAutotuner {
     const float ph = kTwoPi * elapsedS(nowUs, cycleStartUs_) / cyclePeriodS_;
     hc_ += e * cosf(ph) * dt;
     hs_ += e * sinf(ph) * dt;
+  }
+
+  // The amplitude a of the Ku formulas, deg (averaged over the measured cycles).
+  float kuAmplitude() const {
+    if (amplitudes_ == 0) return 0.0f;
+    return (cfg_.useFundamental ? harmonicSum_ : amplitudeSum_) / float(amplitudes_);
   }
 
   float finish(Status s) {

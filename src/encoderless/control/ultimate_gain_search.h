@@ -2,7 +2,8 @@
 // speed at 1 deg of error", is perturbed by a +-45 deg target step, runs ~2 s, and if the
 // oscillation is sustained Kp is divided by 1.5 and the next trial starts. Fixed here: Tu comes
 // from the timestamps of both maxima and minima with the first cycle ignored; peaks must leave a
-// noise band; "sustained" also means "not decaying"; once a trial stops oscillating the boundary
+// noise band; "sustained" also means "not decaying" (judged on the last few cycles, so the
+// step's larger first peaks do not count as decay); once a trial stops oscillating the boundary
 // is bisected a few times; a first trial that does not oscillate ends in NoOscillation (no NaN);
 // trials, heading excursion and total time are bounded.
 #ifndef ENCODERLESS_CONTROL_ULTIMATE_GAIN_SEARCH_H
@@ -13,6 +14,7 @@
 
 #include "../core/angle.h"
 #include "../core/numeric.h"
+#include "../core/ring_buffer.h"
 #include "../core/status.h"
 #include "../core/timing.h"
 #include "tuning_rules.h"
@@ -28,7 +30,7 @@ struct UltimateGainSearchConfig {
   float gainDivisor = 1.5f;     ///< Kp /= this after a sustained trial
   float noiseBandDeg = 1.0f;    ///< a zero crossing needs the error to go past +-this
   uint8_t minHalfCycles = 5;    ///< completed half-cycles a sustained trial needs (after the first cycle)
-  float sustainRatio = 0.8f;    ///< late peaks must be at least this fraction of early ones
+  float sustainRatio = 0.9f;    ///< over the last (up to) 4 cycles peaks may shrink by at most this per cycle
   uint8_t refineSteps = 2;      ///< bisections of [non-oscillating, oscillating] gain (0 = thesis)
   uint8_t maxTrials = 14;       ///< bound on trials, refinements included
   float maxErrorDeg = 120.0f;   ///< abort (OutOfRange) if the heading error grows past this
@@ -132,7 +134,7 @@ class UltimateGainSearch {
     peakUs_ = nowUs;
     periodSumS_ = 0.0f;
     periodCount_ = 0;
-    earlySum_ = 0.0f;
+    recent_.clear();
     lateA_ = lateB_ = 0.0f;
     prevPeakUs_[0] = prevPeakUs_[1] = 0;
   }
@@ -159,7 +161,7 @@ class UltimateGainSearch {
         ++periodCount_;
       }
       prevPeakUs_[k & 1u] = peakUs_;
-      if (k < 2) earlySum_ += peakAbs_;
+      recent_.push(peakAbs_);
       lateA_ = lateB_;
       lateB_ = peakAbs_;
     }
@@ -172,7 +174,12 @@ class UltimateGainSearch {
   bool sustained() const {
     const uint8_t retained = halfCycles_ > 3 ? uint8_t(halfCycles_ - 3) : uint8_t(0);
     if (retained < cfg_.minHalfCycles || periodCount_ == 0) return false;
-    return (lateA_ + lateB_) >= cfg_.sustainRatio * earlySum_;
+    // Decay over the newest peaks only (up to 8 half-cycles): a decaying oscillation shrinks
+    // steadily, a sustained one (or a limit cycle settling after the step's larger first peaks)
+    // not in its late cycles.
+    const uint8_t n = recent_.size();
+    const float oldest = recent_[0] + recent_[1], newest = recent_[uint8_t(n - 2)] + recent_[uint8_t(n - 1)];
+    return newest >= oldest * powf(cfg_.sustainRatio, 0.5f * float(n - 2));
   }
 
   void endTrial(uint32_t nowUs) {
@@ -236,7 +243,7 @@ class UltimateGainSearch {
   float output_ = 0.0f;
   float peakAbs_ = 0.0f;
   float periodSumS_ = 0.0f;
-  float earlySum_ = 0.0f;
+  RingBuffer<float, 8> recent_;  // the newest retained peaks, deg
   float lateA_ = 0.0f, lateB_ = 0.0f;
   float sustainedGain_ = 0.0f;
   float failedGain_ = 0.0f;
