@@ -29,7 +29,9 @@ foreach(app fidelity sim_bench)
   add_executable(${app} "${EL_SIM_DIR}/apps/${app}_main.cpp")
   target_link_libraries(${app} PRIVATE encoderless_sim)
   target_compile_options(${app} PRIVATE ${EL_SIM_WARNINGS})
-  set_target_properties(${app} PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+  # In bin/, so a build directory named build/sim can also hold the plots in build/sim/fidelity.
+  set_target_properties(${app} PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF
+                                          RUNTIME_OUTPUT_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/bin")
 endforeach()
 
 # Tests: one executable per file; main from the parent's el_doctest_main when there is one.

@@ -97,7 +97,9 @@ int main(int argc, char** argv) {
         ++m;
         n += ok;
       }
-      const std::string sub = r.experiment.size() > g.title.size() ? r.experiment.substr(g.title.size() + 2) : "";
+      // The part of the experiment's name that the group title does not already say.
+      std::string sub = r.experiment;
+      if (sub.compare(0, g.title.size(), g.title) == 0) sub = sub.size() > g.title.size() + 2 ? sub.substr(g.title.size() + 2) : "";
       std::printf("   %-4s  %-12s %-40s sim %9s  real %9s  tol %7s %s\n", g.counted ? (ok ? "PASS" : "FAIL") : (ok ? "ok" : "off"),
                   sub.c_str(), r.quantity.c_str(), fmt(r.simulated).c_str(), fmt(r.measured).c_str(),
                   fmt(r.tolerance).c_str(), r.unit.c_str());

@@ -256,8 +256,10 @@ std::vector<RowGroup> gyroGroups(const FidelityOptions& o) {
   RowGroup g;
   g.title = "DMP yaw at rest vs gyro_static_drift_*.csv";
 #ifdef EL_SIM_HAVE_GYRO_ROWS
-  g.provenance = "rows from the MPU6050 model's fidelity (extras/sim/fidelity/gyro_rows.h)";
-  g.rows = gyroFidelityRows(o.dataDir);
+  g.provenance =
+      "partly circular: the DMP transient defaults were fitted to the mean of these three logs; each row is one "
+      "robot (rows by the MPU6050 model, fidelity/gyro_rows.h)";
+  g.rows = gyroFidelityRows(o.dataDir, o.outDir, &g.plots);
 #else
   (void)o;
   g.provenance = "pending h4: extras/sim/fidelity/gyro_rows.h is not there yet";
