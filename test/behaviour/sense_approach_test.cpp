@@ -80,6 +80,11 @@ Drive driveFor(int offsetUs) {
   const sim::RobotConfig c = robot();
   return Drive{uint16_t(c.left.deadLowUs - offsetUs), uint16_t(c.right.deadHighUs + offsetUs)};
 }
+/// The same, backward.
+Drive reverseFor(int offsetUs) {
+  const sim::RobotConfig c = robot();
+  return Drive{uint16_t(c.left.deadHighUs + offsetUs), uint16_t(c.right.deadLowUs - offsetUs)};
+}
 
 /// Steady linear speed of the robot for a pulse offset, cm/s (measured in an empty world).
 double steadySpeed(int offsetUs) {
@@ -219,4 +224,69 @@ TEST_CASE("approach speed from the simulated Sharp is within 3 % of the true spe
                    << " cm/s true: " << errPct << " %");
     CHECK(std::fabs(errPct) <= 3.0);
   }
+}
+
+// Fold-back in the virtual robot: it drives into the wall until its body touches (the lens is then
+// bodyRadius - mountX = 2 cm from the wall, where the sensor reads like 11-12 cm), waits, and backs
+// off. SharpIr alone takes the fold-back readings as distances; FoldBackGuard, told the direction
+// of motion, flags them, and lets readings through again once the robot has backed past the peak.
+TEST_CASE("fold-back at the wall: flagged by FoldBackGuard, not by a single reading") {
+  sim::World w(robot(), 5);
+  w.addWall(sim::Vec2{kWallXCm, -200.0}, sim::Vec2{kWallXCm, 200.0});
+  WorldAnalog adc{w};
+  SharpIr<WorldAnalog> ir(adc);
+  ir.setModel(fitIr(w, ir, kCalibrationUs));
+  placeAt(w, 25.0);
+  ir.begin(uint32_t(w.nowUs()));
+  FoldBackGuard guard;
+  const int offset = offsetFor(3.0);
+  int okButFolded = 0, guardedFolded = 0, guardOkFolded = 0, okInRange = 0, guardOkInRange = 0;
+  float foldedMinCm = 1e9f, foldedMaxCm = 0.0f;  // what SharpIr alone reported there
+  // Drive with d (nullptr: servos stopped) for durationUs, telling the guard the motion m.
+  auto phase = [&](const Drive* d, WallMotion m, uint64_t durationUs) {
+    if (d) {
+      w.servoWrite(sim::Side::Left, d->left);
+      w.servoWrite(sim::Side::Right, d->right);
+    } else {
+      w.servoStop(sim::Side::Left);
+      w.servoStop(sim::Side::Right);
+    }
+    const uint64_t end = w.nowUs() + durationUs;
+    while (w.nowUs() < end) {
+      w.advanceBy(1000);
+      if (!ir.update(uint32_t(w.nowUs())) || ir.status() == Status::NoData) continue;
+      const Status s = guard.update(ir.status(), ir.distanceCm(), m);
+      const double trueCm = w.irBeam().distanceCm;
+      if (trueCm < 5.0) {  // inside the fold-back (the peak is at 5.5 cm in this sensor)
+        if (ir.status() == Status::Ok) {
+          ++okButFolded;
+          foldedMinCm = std::min(foldedMinCm, ir.distanceCm());
+          foldedMaxCm = std::max(foldedMaxCm, ir.distanceCm());
+        }
+        if (s == Status::TooClose) ++guardedFolded;
+        if (s == Status::Ok) ++guardOkFolded;
+      } else if (trueCm > 12.0) {
+        if (ir.status() == Status::Ok) ++okInRange;
+        if (s == Status::Ok) ++guardOkInRange;
+      }
+    }
+  };
+  const Drive forward = driveFor(offset), backward = reverseFor(offset);
+  phase(&forward, WallMotion::Toward, 10000000);  // 23 cm at 3 cm/s, then pushing
+  CHECK(w.touchingWall());
+  CHECK(w.irBeam().distanceCm < 3.0);
+  phase(nullptr, WallMotion::StillOrUnknown, 2000000);  // stopped at the wall
+  const int foldedBeforeBack = okButFolded;
+  phase(&backward, WallMotion::Away, 8000000);  // back to ~25 cm
+  CHECK(w.irBeam().distanceCm > 20.0);
+  MESSAGE("readings inside the fold-back: " << okButFolded << " taken as distances by SharpIr alone ("
+                                            << foldedMinCm << "-" << foldedMaxCm << " cm), "
+                                            << guardedFolded << " flagged by the guard, " << guardOkFolded
+                                            << " let through; beyond 12 cm: " << guardOkInRange << " of "
+                                            << okInRange << " kept");
+  CHECK(foldedBeforeBack > 50);  // the single-reading model cannot tell: this is what the guard is for
+  CHECK(guardOkFolded == 0);
+  CHECK(guardedFolded >= okButFolded);
+  CHECK(!guard.latched());       // released after backing past the peak
+  CHECK(guardOkInRange == okInRange);  // and nothing lost in the rated range
 }

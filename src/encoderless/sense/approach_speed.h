@@ -27,7 +27,7 @@
 
 namespace encoderless {
 
-/// N: bins kept (9 bytes each on AVR). Window = the bins no older than windowUs, at most N.
+/// N: bins kept (8 bytes each). Window = the bins no older than windowUs, at most N.
 template <uint8_t N = 32>
 class ApproachSpeed {
   static_assert(N >= 3, "ApproachSpeed: a line and its residual need at least 3 bins");
@@ -70,7 +70,8 @@ class ApproachSpeed {
   }
   /// True while readings are being admitted (always true without a stretch).
   bool inStretch() const { return stretchMotion_ == WallMotion::StillOrUnknown || stretchState_ == kInside; }
-  /// True once the run has left the stretch by its far-side end (no more readings will count).
+  /// True once the run has left the stretch by its other end: no more readings count, and the
+  /// estimate stays that of the stretch (its last windowUs: make the window hold the whole stretch).
   bool stretchDone() const { return stretchMotion_ != WallMotion::StillOrUnknown && stretchState_ == kAfter; }
 
   /// Forget all readings (e.g. when a new run starts).
