@@ -23,7 +23,9 @@
 //     scale or power registers no longer as written (checked every configCheckMs) ->
 //     re-initialisation, update() returns DeviceReset; the gap is filled as above.
 //   - nothing at the address -> begin() returns NoDevice after one transfer.
-// No call blocks on anything but a bounded number of bus transfers (update(): at most 8).
+// No call blocks on anything but a bounded number of bus transfers: update() makes at most 11
+// (about 140 bytes with the default 128-byte FIFO budget: ~4 ms at 400 kHz, ~14 ms at 100 kHz;
+// lower maxFifoBytesPerUpdate on a slow bus). Typical: 3 transfers, 11 bytes per 50 Hz loop.
 #ifndef ENCODERLESS_IMU_MPU6050_H
 #define ENCODERLESS_IMU_MPU6050_H
 
@@ -131,22 +133,8 @@ class Mpu6050 {
   /// (the transfer failed or the driver is backing off), VerifyFailed, or NotStarted.
   Status update(uint32_t nowUs) {
     now_ = nowUs;
-    if (state_ == State::Off) return Status::NotStarted;
-    if (state_ == State::Failed) return failStatus_;
-    if (backoff_) {
-      if (!reached(nowUs, retryAtUs_)) return lastError_;
-      backoff_ = false;
-    }
-    Status s;
-    if (needReinit_) {
-      s = reinit();
-    } else {
-      switch (state_) {
-        case State::Settling: s = settle(); break;
-        case State::Running: s = poll(); break;
-        default: s = loadStep_ ? loadStep_(*this) : Status::NotStarted; break;
-      }
-    }
+    const Status s = step();
+    // A calibration also times out while the chip is down (no samples reach it).
     if (cal_.running()) cal_.poll(nowUs);
     if (!calApplied_ && cal_.status() == Status::Ok) applyCalibration();
     return s;
@@ -175,12 +163,10 @@ class Mpu6050 {
   /// for the DMP's start-up transient: the window is accepted only when its drift is within
   /// 0.5 deg/min (unless calibrationConfig().settledDps says otherwise), timeout at least 60 s.
   void calibrateAtRest(uint32_t nowUs) {
-    RestCalibrationConfig& c = cal_.config();
-    if (mode_ == ImuMode::Dmp) {
-      if (c.settledDps <= 0.0f) c.settledDps = 0.5f / 60.0f;
-      if (c.timeoutS < 60.0f) c.timeoutS = 60.0f;
-    }
-    cal_.start(nowUs);
+    if (mode_ == ImuMode::Dmp)
+      cal_.start(nowUs, cal_.config().settledDps > 0.0f ? cal_.config().settledDps : 0.5f / 60.0f, 60.0f);
+    else
+      cal_.start(nowUs);
     calApplied_ = false;
   }
   /// Busy while calibrating, then Ok, Moved (kept moving until the timeout), Timeout (no data or,
@@ -199,7 +185,7 @@ class Mpu6050 {
   /// follows the gyro slowly (zero-velocity update). Blocks on nothing.
   void setStationary(bool stationary) { zupt_.setStationary(stationary); }
   bool stationary() const { return zupt_.stationary(); }
-  /// Zero-velocity updates applied / rejected (rate not quiet) so far.
+  /// Zero-velocity updates applied so far (blocks of quiet rate while stationary).
   uint32_t zeroRateUpdates() const { return zupt_.updates(); }
 
   /// Multiplies the corrected rate (a gyro scale calibrated later: 1/1.02 for one that reads 2 %
@@ -225,6 +211,21 @@ class Mpu6050 {
   static bool dmpItemThunk(Mpu6050& m, const uint8_t* p) { return m.useDmpItem(p); }
   static Status loadStepThunk(Mpu6050& m) {
     return m.state_ == State::DmpResetWait ? m.dmpAfterReset() : m.uploadChunk();
+  }
+
+  Status step() {
+    if (state_ == State::Off) return Status::NotStarted;
+    if (state_ == State::Failed) return failStatus_;
+    if (backoff_) {
+      if (!reached(now_, retryAtUs_)) return lastError_;
+      backoff_ = false;
+    }
+    if (needReinit_) return reinit();
+    switch (state_) {
+      case State::Settling: return settle();
+      case State::Running: return poll();
+      default: return loadStep_ ? loadStep_(*this) : Status::NotStarted;
+    }
   }
 
   // --- bus access: every failure is counted and starts the back-off ---
@@ -360,6 +361,10 @@ class Mpu6050 {
     const Status s = mode_ == ImuMode::RawGyro ? configureRaw() : startDmpReset();
     if (s != Status::Ok) {
       needReinit_ = true;
+      if (!backoff_) {  // not a bus failure (e.g. registers did not stick): still do not hammer
+        backoff_ = true;
+        retryAtUs_ = now_ + 10000u;
+      }
       return s;
     }
     ++counters_.reinits;
@@ -488,7 +493,7 @@ class Mpu6050 {
     if (withRate)
       yaw_.fillGap(float(gapUs) * 1e-6f);
     else
-      dmpGapS_ = float(gapUs) * 1e-6f;
+      dmpGapS_ += float(gapUs) * 1e-6f;
     counters_.lostSamples += gapUs / (periodUs() ? periodUs() : 1);
     counters_.lostMs += (gapUs + 500u) / 1000u;
   }

@@ -34,8 +34,11 @@ class RestCalibration {
   /// Settings used by start().
   RestCalibrationConfig& config() { return cfg_; }
 
-  /// Starts (or restarts) the procedure at host time nowUs with config(). Blocks on nothing.
-  void start(uint32_t nowUs) {
+  /// Starts (or restarts) the procedure at host time nowUs with config(); settledDps > 0 and
+  /// minTimeoutS override config() for this run only (DMP mode). Blocks on nothing.
+  void start(uint32_t nowUs, float settledDps = 0.0f, float minTimeoutS = 0.0f) {
+    settledDps_ = settledDps > 0.0f ? settledDps : cfg_.settledDps;
+    timeoutS_ = cfg_.timeoutS > minTimeoutS ? cfg_.timeoutS : minTimeoutS;
     startUs_ = nowUs;
     status_ = Status::Busy;
     restarts_ = 0;
@@ -61,7 +64,7 @@ class RestCalibration {
 
   /// Checks the timeout (host time). Returns Busy, Ok, Moved, Timeout or Aborted; NotStarted before start().
   Status poll(uint32_t nowUs) {
-    if (status_ == Status::Busy && elapsedS(nowUs, startUs_) >= cfg_.timeoutS)
+    if (status_ == Status::Busy && elapsedS(nowUs, startUs_) >= timeoutS_)
       status_ = sawMotion_ ? Status::Moved : Status::Timeout;
     return status_;
   }
@@ -110,7 +113,7 @@ class RestCalibration {
       return;
     }
     if (segs_.count() < kSegments) return;
-    if (cfg_.settledDps > 0.0f && fabsf(all_.mean()) > cfg_.settledDps) {
+    if (settledDps_ > 0.0f && fabsf(all_.mean()) > settledDps_) {
       restart(false);
       return;
     }
@@ -125,6 +128,7 @@ class RestCalibration {
 
   RestCalibrationConfig cfg_;
   RunningStats all_, segs_;
+  float settledDps_ = 0.0f, timeoutS_ = 0.0f;
   float segSum_ = 0.0f, segS_ = 0.0f, windowS_ = 0.0f;
   float segMin_ = 0.0f, segMax_ = 0.0f;
   uint16_t segN_ = 0;
