@@ -36,15 +36,35 @@ uint32_t startUs = 0, lastKeepUs = 0;
 SharpIrModel chosen;
 enum State { kAsk, kWaitEnter, kMeasure, kFit, kAskStore, kIdle } state = kAsk;
 
-// One character typed in the Serial Monitor, or 0. Swallows the rest of the line (CR, LF).
-char readKey() {
-  if (!Serial.available()) return 0;
-  const char c = char(Serial.read());
-  const uint32_t t = micros();
-  while (micros() - t < 20000) {
-    if (Serial.available()) Serial.read();
+// A line typed in the Serial Monitor: its first character ('\n' for an empty line) once the
+// line is complete (CR, LF or CRLF; or 50 ms of silence with "No line ending"), else 0.
+char readLine() {
+  static char first = 0;
+  static bool pending = false, afterCr = false;
+  static uint32_t lastUs = 0;
+  while (Serial.available()) {
+    const char c = char(Serial.read());
+    lastUs = micros();
+    if (c == '\n' && afterCr) {  // the LF of a CRLF
+      afterCr = false;
+      continue;
+    }
+    afterCr = c == '\r';
+    if (c == '\r' || c == '\n') {
+      const char line = pending ? first : '\n';
+      pending = false;
+      return line;
+    }
+    if (!pending) {
+      pending = true;
+      first = c;
+    }
   }
-  return c;
+  if (pending && micros() - lastUs > 50000) {
+    pending = false;
+    return first;
+  }
+  return 0;
 }
 
 void printModelCell(const SharpIrModel& m, bool ok, float d, float v) {
@@ -62,13 +82,20 @@ void printModelCell(const SharpIrModel& m, bool ok, float d, float v) {
 
 void fit() {
   SharpIrModel tp, lsm;
-  const bool tpOk = fitSharpTwoPointNearest(cm, volts, points, tp) == Status::Ok;
+  const Status tpStatus = fitSharpTwoPointNearest(cm, volts, points, tp);
   SharpIrLeastSquares ls;
   for (uint8_t i = 0; i < points; ++i)
     if (cm[i] >= 10.0f && cm[i] <= 60.0f) ls.add(cm[i], volts[i]);
-  const bool lsOk = ls.fit(lsm) == Status::Ok;
+  const Status lsStatus = ls.fit(lsm);
+  const bool tpOk = tpStatus == Status::Ok, lsOk = lsStatus == Status::Ok;
   if (!tpOk && !lsOk) {
-    Serial.println(F("# no fit: measure at least two distances (10 and 40 cm at best)"));
+    // Not enough data: fewer than two distances. Invalid argument: the voltage did not fall
+    // with distance (robot not moved, or a point on the fold-back below ~7 cm).
+    Serial.print(F("# no fit: two-point: "));
+    Serial.print(toString(tpStatus));
+    Serial.print(F(", least squares: "));
+    Serial.println(toString(lsStatus));
+    Serial.println(F("# done; reset the board to fit again"));
     state = kIdle;
     return;
   }
@@ -158,7 +185,7 @@ void loop() {
       state = kWaitEnter;
       break;
     case kWaitEnter: {
-      const char c = readKey();
+      const char c = readLine();
       if (c == 0) break;
       if (c == 's' || c == 'S') {
         ++next;
@@ -208,7 +235,7 @@ void loop() {
       fit();
       break;
     case kAskStore: {
-      const char c = readKey();
+      const char c = readLine();
       if (c == 0) break;
       if (c == 'y' || c == 'Y') storeFit();
       else Serial.println(F("store: not saved"));
