@@ -45,11 +45,13 @@ struct State {
   uint32_t rng = 1;
 };
 
-State& st() {
-  static State s;
-  return s;
-}
+// Namespace scope, not a function-local static: st() is on every simulated-time path and a
+// local static costs a guard check per call. Only the thread running the sketch writes it.
+State gState;
+inline State& st() { return gState; }
 
+// Written by the sketch's thread only (a plain load and store, no locked increment), read by
+// the runner's watchdog thread.
 std::atomic<uint64_t> gProgress{0};
 
 void checkStop() {
@@ -114,7 +116,7 @@ Costs& costs() { return st().costs; }
 uint64_t progressCount() { return gProgress.load(std::memory_order_relaxed); }
 
 void spend(uint64_t us) {
-  gProgress.fetch_add(1, std::memory_order_relaxed);
+  gProgress.store(gProgress.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
   State& s = st();
   sim::Board& b = board();
   uint64_t target = b.nowUs() + us;
