@@ -1,5 +1,6 @@
 #include "avr_harness.h"
 
+#include <fnmatch.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -98,6 +99,7 @@ long AvrHarness::symbolAddress(const std::string& name) const {
     free(d);
     if (dm == name || (dm.size() > name.size() && dm.compare(0, name.size(), name) == 0 && dm[name.size()] == '('))
       return s.second;
+    if (name.find('*') != std::string::npos && fnmatch(name.c_str(), dm.c_str(), 0) == 0) return s.second;
   }
   return -1;
 }
@@ -255,6 +257,7 @@ bool AvrHarness::load() {
     res_.symbolProfiles[name];
   }
 
+  if (opt_.pcProfile) pcCycles_.assign((avr_->flashend + 1) / 2, 0);
   avr_cycle_timer_register_usec(avr_, opt_.tickUs, tickCb, this);
   nextSendUs_ = uint64_t(opt_.sendAtS * 1e6);
   return true;
@@ -304,6 +307,7 @@ void AvrHarness::onPinEdge(uint8_t arduinoPin, uint32_t value) {
   w->level = level;
   uint64_t c = avr_->cycle;
   const double cyclesPerUs = avr_->frequency / 1e6;
+  if (w->profile) profileHigh_ += level ? 1 : -1;
   if (level) {
     if (w->servo && w->sawRise) res_.pulses[arduinoPin].lastPeriodUs = (c - w->riseCycle) / cyclesPerUs;
     w->riseCycle = c;
@@ -437,6 +441,35 @@ void AvrHarness::driveInputs(bool force) {
   }
 }
 
+// Each PC is charged to the nearest function symbol at or below it.
+void AvrHarness::buildPcProfile() {
+  std::vector<std::pair<long, std::string>> fns;
+  for (const auto& sym : symbolList_)
+    if (sym.second >= 0 && sym.second <= long(avr_->flashend) && !sym.first.empty() && sym.first[0] != '.' &&
+        !(sym.first.size() > 4 && sym.first.compare(0, 2, "__") == 0 &&
+          sym.first.compare(sym.first.size() - 2, 2, "__") == 0))  // linker constants (__DATA_REGION_LENGTH__)
+      fns.emplace_back(sym.second, sym.first);
+  std::sort(fns.begin(), fns.end());
+  std::map<std::string, uint64_t> byName;
+  for (size_t w = 0; w < pcCycles_.size(); ++w) {
+    if (!pcCycles_[w]) continue;
+    res_.pcProfileCycles += pcCycles_[w];
+    long pc = long(w * 2);
+    auto it = std::upper_bound(fns.begin(), fns.end(), std::make_pair(pc, std::string("\xff")));
+    std::string name = it == fns.begin() ? "?" : std::prev(it)->second;
+    int status = 0;
+    char* d = abi::__cxa_demangle(name.c_str(), nullptr, nullptr, &status);
+    if (status == 0 && d) name = d;
+    free(d);
+    byName[name] += pcCycles_[w];
+  }
+  res_.pcProfile.assign(byName.begin(), byName.end());
+  std::sort(res_.pcProfile.begin(), res_.pcProfile.end(),
+            [](const std::pair<std::string, uint64_t>& a, const std::pair<std::string, uint64_t>& b) {
+              return a.second > b.second;
+            });
+}
+
 void AvrHarness::saveEeprom() {
   const uint32_t n = avr_->e2end + 1;
   std::vector<uint8_t> buf(n, 0xFF);
@@ -456,8 +489,15 @@ RunResult AvrHarness::run() {
   auto t0 = std::chrono::steady_clock::now();
   gSimavrErrors = 0;
   for (;;) {
+    if (opt_.pcProfile) {
+      lastPc_ = avr_->pc;
+      lastPcCycle_ = avr_->cycle;
+    }
     int st = avr_run(avr_);
     if (!symbolWatches_.empty()) checkSymbols();
+    // The instruction at lastPc_ (and any interrupt entry it led to) took the cycles just spent.
+    if (opt_.pcProfile && (profileHigh_ > 0 || opt_.profilePins.empty()) && (lastPc_ >> 1) < pcCycles_.size())
+      pcCycles_[lastPc_ >> 1] += avr_->cycle - lastPcCycle_;
     if (st == cpu_Crashed) {
       res_.end = RunResult::End::Crashed;
       break;
@@ -476,6 +516,7 @@ RunResult AvrHarness::run() {
     }
   }
   auto t1 = std::chrono::steady_clock::now();
+  if (opt_.pcProfile) buildPcProfile();
   if (!line_.empty() && opt_.echoUart) {
     fprintf(stdout, "%s%s\n", opt_.uartPrefix.c_str(), line_.c_str());
     fflush(stdout);

@@ -39,6 +39,7 @@ struct HarnessOptions {
   uint32_t tickUs = 250;            // period of the world/input/servo-timeout tick
   std::string pulsesCsv;            // every servo pulse as time_s,pin,width_us ("" = none)
   std::function<void(uint64_t nowUs)> onTick;  // called every tick after the world advanced
+  bool pcProfile = false;           // cycles per function (inside profile-pin intervals if any)
 };
 
 /// Pulse widths seen on one servo pin.
@@ -80,6 +81,8 @@ struct RunResult {
   std::vector<Pulse> pulseLog;      // filled only when HarnessOptions::pulsesCsv is set
   std::map<uint8_t, ProfileStats> profiles;
   std::map<std::string, ProfileStats> symbolProfiles;  // keyed by the name asked for
+  std::vector<std::pair<std::string, uint64_t>> pcProfile;  // function (demangled), cycles; largest first
+  uint64_t pcProfileCycles = 0;     // cycles the PC profile covers
   double simulatedMHz() const { return wallS > 0 ? cycles / wallS / 1e6 : 0; }
   const char* endName() const;
 };
@@ -97,7 +100,8 @@ class AvrHarness {
   RunResult run();
 
   /// Byte address of a function in the ELF, by mangled name, demangled name, or demangled name
-  /// without its parameter list ("loop", "Foo::update"); -1 if none.
+  /// without its parameter list ("loop", "Foo::update"), or a glob on the demangled name
+  /// ("encoderless::Robot<*>::update(*"); -1 if none.
   long symbolAddress(const std::string& name) const;
   avr_t* avr() { return avr_; }
 
@@ -119,6 +123,11 @@ class AvrHarness {
     uint64_t entryCycle = 0, entryTwi = 0, entryMissing = 0;
   };
   void checkSymbols();
+  void buildPcProfile();
+  std::vector<uint64_t> pcCycles_;  // by word address
+  uint64_t lastPcCycle_ = 0;
+  uint32_t lastPc_ = 0;
+  int profileHigh_ = 0;             // profile pins currently high
   std::vector<SymbolWatch> symbolWatches_;
   void advanceWorld();
   uint64_t usNow() const;

@@ -37,6 +37,8 @@ void usage() {
       "  --stats FILE            write key=value results\n"
       "  --pulses-csv FILE       write every servo pulse (time_s,pin,width_us)\n"
       "  --tick-us N             world/input tick period (default 250)\n"
+      "  --pc-profile N          print the N functions that took most cycles (inside the\n"
+      "                          --profile-pins intervals if any, else the whole run)\n"
       "  --robot FILE [--seed N] the virtual robot (default: extras/sim/robots/gnbot.robot); its\n"
       "                          servo and button pins are the defaults of --servo-pins/--input-pins\n"
       "     --button-held S      the robot's button is held down for the first S seconds\n"
@@ -105,6 +107,7 @@ int main(int argc, char** argv) {
   bool servoPinsGiven = false, inputPinsGiven = false;
   std::vector<std::vector<double>> walls, arenas;
   std::string truthCsv;
+  int pcTop = 0;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -138,6 +141,7 @@ int main(int argc, char** argv) {
     else if (a == "--stats") statsFile = next();
     else if (a == "--pulses-csv") opt.pulsesCsv = next();
     else if (a == "--tick-us") opt.tickUs = uint32_t(atoi(next().c_str()));
+    else if (a == "--pc-profile") opt.pcProfile = true, pcTop = atoi(next().c_str());
     else if (a == "--robot") robotFile = next();
     else if (a == "--seed") seed = uint32_t(atoi(next().c_str()));
     else if (a == "--test-board") testBoard = true;
@@ -231,6 +235,12 @@ int main(int argc, char** argv) {
             (unsigned long long)percentile(s.twiCycles, 0.5), (unsigned long long)percentile(s.highCycles, 1.0));
   }
 
+  if (opt.pcProfile) {
+    fprintf(stderr, "harness: cycles by function (%llu cycles profiled):\n", (unsigned long long)r.pcProfileCycles);
+    for (int i = 0; i < pcTop && i < int(r.pcProfile.size()); ++i)
+      fprintf(stderr, "  %5.1f %%  %12llu  %s\n", 100.0 * r.pcProfile[i].second / double(r.pcProfileCycles ? r.pcProfileCycles : 1),
+              (unsigned long long)r.pcProfile[i].second, r.pcProfile[i].first.c_str());
+  }
 #ifdef EL_HAVE_ROBOT_BOARD
   if (robot) {
     const sim::Pose& p = robot->world->pose();
