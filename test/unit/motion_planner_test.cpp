@@ -104,6 +104,40 @@ TEST_CASE("a straight line ends at its length, ramps included, and holds the hea
   }
 }
 
+TEST_CASE("distance segments the same way round roll on; a reversal stops in between") {
+  Rig same;
+  REQUIRE(same.planner.straight(10.0f, 5.0f) == Status::Ok);
+  REQUIRE(same.planner.straight(10.0f, 5.0f) == Status::Ok);
+  const int stops0 = same.robot.stops;
+  CHECK(same.run(30) == Status::Ok);
+  CHECK(same.robot.x == doctest::Approx(20.0).epsilon(0.02));
+  CHECK(same.robot.stops == stops0 + 1);  // only at the very end
+
+  Rig back;
+  REQUIRE(back.planner.straight(10.0f, 5.0f) == Status::Ok);
+  REQUIRE(back.planner.straight(-10.0f, 5.0f) == Status::Ok);
+  const int stops1 = back.robot.stops;
+  CHECK(back.run(30) == Status::Ok);
+  CHECK(fabs(back.robot.x) < 0.2);
+  CHECK(back.robot.pathCm == doctest::Approx(20.0).epsilon(0.02));
+  CHECK(back.robot.stops == stops1 + 2);  // at the reversal and at the end
+}
+
+TEST_CASE("stop() keeps the heading a drive had reached; the next turn is relative to it") {
+  Rig r;
+  REQUIRE(r.planner.drive(0.0f, 30.0f) == Status::Ok);
+  for (int i = 0; i < 200; ++i) {  // 1 s at 30 deg/s
+    r.robot.step(0.005);
+    r.now += 5000;
+    r.planner.update(r.now, float(r.robot.yawDeg));
+  }
+  r.planner.stop();
+  CHECK(r.planner.targetHeadingDeg() == doctest::Approx(30.0f).epsilon(0.02));
+  REQUIRE(r.planner.turn(60.0f) == Status::Ok);
+  CHECK(r.run(10) == Status::Ok);
+  CHECK(r.robot.yawDeg == doctest::Approx(90.0).epsilon(0.02));
+}
+
 TEST_CASE("turns are absolute: four 90 degree turns end at 360 and a square closes") {
   Rig r;
   REQUIRE(r.planner.square(30.0f, 5.0f) == Status::Ok);

@@ -8,6 +8,7 @@
 
 #include <math.h>
 #include <stdint.h>
+#include <string.h>
 
 #include "../control/pid.h"
 #include "../core/angle.h"
@@ -46,7 +47,7 @@ class MotionPlanner {
  public:
   static const uint8_t kQueueSize = 8;  // a square is 8 segments
 
-  explicit MotionPlanner(Motors& motors) : motors_(motors) {}
+  explicit MotionPlanner(Motors& motors) : motors_(motors) { memset(&st_, 0, sizeof st_); }
 
   void setSpeedModel(const SpeedModel& m) { speed_ = m; }
   const SpeedModel& speedModel() const { return speed_; }
@@ -58,26 +59,23 @@ class MotionPlanner {
 
   /// Take the current yaw (deg) as the heading target and forget any queued motion.
   void begin(uint32_t nowUs, float yawDeg) {
-    queue_.clear();
-    running_ = false;
-    status_ = Status::Ok;
-    targetDeg_ = yawDeg;
-    lastUs_ = nowUs;
-    lastYaw_ = yawDeg;
-    rateDps_ = 0.0f;
-    haveLast_ = true;
-    begun_ = true;
+    stop();
+    st_.targetDeg = yawDeg;
+    st_.lastUs = nowUs;
+    st_.lastYaw = yawDeg;
+    st_.rateDps = 0.0f;
+    st_.begun = true;
   }
 
   // ---- commands: each queues segments and returns at once (QueueFull / InvalidArgument) ----
 
   /// Drive `cm` (negative = backward) at `cmPerS` (0: the cruise speed), holding the heading.
-  Status straight(float cm, float cmPerS = 0.0f) { return push(SegmentKind::Straight, cm, cmPerS, 0.0f, 0.0f, 0.0f); }
+  Status straight(float cm, float cmPerS = 0.0f) { return pushPath(SegmentKind::Straight, cm, cmPerS, 0.0f); }
   /// Turn in place by `deg` (CCW positive, any size: 270 turns 270 deg CCW, 360 a full turn)
   /// relative to the current heading target. Relies on the yaw given to update() being continuous.
-  Status turn(float deg) { return push(SegmentKind::Turn, 0.0f, 0.0f, deg, 0.0f, 0.0f); }
+  Status turn(float deg) { return push(SegmentKind::Turn, 0.0f, 0.0f, deg); }
   /// Drive `cm` while the heading turns by `deg`, the target interpolated along the distance.
-  Status arc(float cm, float deg, float cmPerS = 0.0f) { return push(SegmentKind::Arc, cm, cmPerS, deg, 0.0f, 0.0f); }
+  Status arc(float cm, float deg, float cmPerS = 0.0f) { return pushPath(SegmentKind::Arc, cm, cmPerS, deg); }
   /// A full circle of the given diameter, turning left (negative diameter: right), as one arc.
   Status circle(float diameterCm, float cmPerS = 0.0f) {
     return arc(kPi * absOf(diameterCm), diameterCm < 0.0f ? -360.0f : 360.0f, cmPerS);
@@ -86,28 +84,32 @@ class MotionPlanner {
   Status square(float sideCm, float cmPerS = 0.0f) {
     if (queue_.size() + 8 > kQueueSize) return Status::QueueFull;
     const float turnDeg = sideCm < 0.0f ? -90.0f : 90.0f;
-    for (uint8_t i = 0; i < 4; ++i) {
-      Status s = straight(absOf(sideCm), cmPerS);
+    Status s = Status::Ok;
+    for (uint8_t i = 0; i < 4 && s == Status::Ok; ++i) {
+      s = straight(absOf(sideCm), cmPerS);
       if (s == Status::Ok) s = turn(turnDeg);
-      if (s != Status::Ok) return s;
     }
-    return Status::Ok;
+    return s;
   }
   /// Drive at `cmPerS` (signed) while the heading target turns at `dps`, for `durationS`
   /// seconds, or until stop() when durationS is 0.
   Status drive(float cmPerS, float dps, float durationS = 0.0f) {
-    return push(SegmentKind::Drive, 0.0f, cmPerS, 0.0f, dps, durationS);
+    return durationS < 0.0f ? Status::InvalidArgument : push(SegmentKind::Drive, durationS, cmPerS, dps);
   }
   /// Stand still for `seconds`.
-  Status pause(float seconds) { return push(SegmentKind::Pause, 0.0f, 0.0f, 0.0f, 0.0f, seconds); }
+  Status pause(float seconds) {
+    return seconds < 0.0f ? Status::InvalidArgument : push(SegmentKind::Pause, seconds, 0.0f, 0.0f);
+  }
 
-  /// Stop now: the queue is emptied and the motors stopped. The heading target stays.
+  /// Stop now: the queue is emptied and the motors stopped. The heading target becomes where the
+  /// interrupted segment was aiming (a turn's end, a drive's or arc's heading so far).
   void stop() {
+    if (st_.running) st_.targetDeg = st_.seg.kind == SegmentKind::Turn ? st_.startTarget + st_.seg.headingDeltaDeg : st_.currentTarget;
     queue_.clear();
-    running_ = false;
-    status_ = Status::Ok;
-    speedCmS_ = 0.0f;
-    motors_.stop();
+    st_.running = false;
+    st_.carry = false;
+    st_.status = Status::Ok;
+    halt();
   }
 
   /// Advance the motion: call as often as possible (>= 50 Hz) with the current time and the
@@ -115,64 +117,102 @@ class MotionPlanner {
   /// segment failed (the queue is then emptied, motors stopped, and the status kept until the next
   /// command). Never blocks.
   Status update(uint32_t nowUs, float yawDeg) {
-    if (!begun_) begin(nowUs, yawDeg);
-    const float dtS = haveLast_ ? elapsedS(nowUs, lastUs_) : 0.0f;
+    if (!st_.begun) begin(nowUs, yawDeg);
+    const float dtS = elapsedS(nowUs, st_.lastUs);
+    st_.lastUs = nowUs;
     if (dtS > 0.0f) {
-      const float raw = angleDiffDeg(yawDeg, lastYaw_) / dtS;
-      const float a = cfg_.rateFilterS > 0.0f ? dtS / (cfg_.rateFilterS + dtS) : 1.0f;
-      rateDps_ += (raw - rateDps_) * a;
+      const float raw = angleDiffDeg(yawDeg, st_.lastYaw) / dtS;
+      st_.rateDps += (raw - st_.rateDps) * (dtS / (maxOf(cfg_.rateFilterS, 0.0f) + dtS));
       // What the wheels were given since the last update moved the robot (ramps included).
-      doneCm_ += absOf(lastSpeedCmS_) * dtS;
+      st_.doneCm += absOf(st_.lastSpeedCmS) * dtS;
     }
-    lastUs_ = nowUs;
-    lastYaw_ = yawDeg;
-    haveLast_ = true;
+    st_.lastYaw = yawDeg;
 
-    if (!running_ && !startNext(nowUs)) {
-      lastSpeedCmS_ = 0.0f;
-      return status_;
-    }
-    segUs_ = elapsedUs(nowUs, segStartUs_);
-    if (segUs_ > timeoutUs_) return fail(Status::Timeout);
+    if (!st_.running && !startNext(nowUs)) return st_.status;
+    const float segS = elapsedS(nowUs, st_.segStartUs);
+    if (segS > st_.timeoutS) return fail(Status::Timeout);
 
-    switch (seg_.kind) {
+    float v = 0.0f, feedForwardDps = 0.0f;  // path speed (signed, cm/s) and yaw feed-forward
+    float pidTarget = st_.currentTarget;
+    switch (st_.seg.kind) {
       case SegmentKind::Straight:
-      case SegmentKind::Arc: return updateDistance(dtS, yawDeg, nowUs);
-      case SegmentKind::Turn: return updateTurn(dtS, yawDeg, nowUs);
-      case SegmentKind::Drive: return updateDrive(dtS, yawDeg, nowUs);
+      case SegmentKind::Arc: {
+        const float total = absOf(st_.seg.distanceCm);
+        v = rampSpeed(dtS, total - st_.doneCm);
+        // End when the next step would pass the goal by more than it falls short now.
+        if (st_.doneCm + 0.5f * v * dtS >= total) return finish();
+        const float degPerCm = st_.seg.headingDeltaDeg / total;
+        st_.currentTarget = st_.startTarget + degPerCm * st_.doneCm;
+        feedForwardDps = degPerCm * v;
+        if (st_.seg.distanceCm < 0.0f) v = -v;
+        pidTarget = st_.currentTarget;
+        break;
+      }
+      case SegmentKind::Drive: {
+        if (st_.seg.durationS > 0.0f && segS >= st_.seg.durationS) return finish();
+        feedForwardDps = st_.seg.yawRateDps;
+        st_.currentTarget += feedForwardDps * dtS;
+        const float dv = accelCmS2() * dtS;
+        v = st_.speedCmS + clamp(st_.seg.speedCmS - st_.speedCmS, -dv, dv);
+        pidTarget = st_.currentTarget;
+        break;
+      }
+      case SegmentKind::Turn: {
+        // The yaw is continuous, so the rotation still to go is the plain difference: turn(270)
+        // turns 270 deg CCW and turn(360) a full circle, where a wrapped error would take the short
+        // way or see nothing to do. The PID gets a target at most 170 deg ahead.
+        st_.currentTarget = st_.startTarget + st_.seg.headingDeltaDeg;
+        const float togo = st_.currentTarget - yawDeg;
+        const float err = absOf(togo), rate = absOf(st_.rateDps);
+        st_.settleS = (err < cfg_.turnToleranceDeg && rate < cfg_.turnRateToleranceDps) ? st_.settleS + dtS : 0.0f;
+        if (st_.settleS >= cfg_.turnSettleS) return finish();
+        st_.stallS = (err > cfg_.stallErrorDeg && rate < cfg_.stallRateDps) ? st_.stallS + dtS : 0.0f;
+        if (st_.stallS >= cfg_.stallTimeS) return fail(Status::Stalled);
+        pidTarget = yawDeg + clamp(togo, -170.0f, 170.0f);
+        break;
+      }
       case SegmentKind::Pause:
-        motors_.stop();
-        lastSpeedCmS_ = 0.0f;
-        if (segUs_ >= secondsToUs(seg_.durationS)) finish(nowUs);
+        if (segS >= st_.seg.durationS) return finish();
         return Status::Busy;
-      case SegmentKind::None: break;
+      case SegmentKind::None: return finish();
     }
-    return finish(nowUs);
+    command(v, feedForwardDps, dtS, yawDeg, pidTarget);
+    return Status::Busy;
   }
 
   /// Nothing running and nothing queued.
-  bool isDone() const { return !running_ && queue_.empty(); }
+  bool isDone() const { return !st_.running && queue_.empty(); }
   /// Result so far: Busy, Ok, or the failure of the last segment that failed.
-  Status status() const { return running_ ? Status::Busy : status_; }
-  SegmentKind currentSegment() const { return running_ ? seg_.kind : SegmentKind::None; }
+  Status status() const { return st_.running ? Status::Busy : st_.status; }
+  SegmentKind currentSegment() const { return st_.running ? st_.seg.kind : SegmentKind::None; }
   uint8_t queued() const { return queue_.size(); }
   /// Heading target now (deg, continuous): where the robot should point.
-  float targetHeadingDeg() const { return running_ ? currentTarget_ : targetDeg_; }
+  float targetHeadingDeg() const { return st_.running ? st_.currentTarget : st_.targetDeg; }
   /// Distance covered in the current (or last) distance segment, cm, by the speed model.
-  float segmentDistanceCm() const { return doneCm_; }
+  float segmentDistanceCm() const { return st_.doneCm; }
   /// Measured yaw rate (deg/s, low-passed).
-  float yawRateDps() const { return rateDps_; }
+  float yawRateDps() const { return st_.rateDps; }
   /// Commanded robot speed (cm/s, signed) in the last update.
-  float commandedSpeedCmS() const { return lastSpeedCmS_; }
+  float commandedSpeedCmS() const { return st_.lastSpeedCmS; }
 
  private:
-  Status push(SegmentKind k, float cm, float v, float deg, float dps, float durS) {
-    if (!isFiniteF(cm) || !isFiniteF(v) || !isFiniteF(deg) || !isFiniteF(dps) || !isFiniteF(durS) || durS < 0.0f)
-      return Status::InvalidArgument;
+  static bool isPath(SegmentKind k) { return k == SegmentKind::Straight || k == SegmentKind::Arc; }
+  float accelCmS2() const { return cfg_.accelCmS2 > 0.0f ? cfg_.accelCmS2 : 1e6f; }
+
+  Status pushPath(SegmentKind k, float cm, float cmPerS, float deg) {
+    const float v = absOf(cmPerS);
+    return push(k, cm, v > 0.0f ? v : cfg_.cruiseSpeedCmS, deg);
+  }
+
+  Status push(SegmentKind k, float a, float v, float deg) {
+    if (!isFiniteF(a + v + deg)) return Status::InvalidArgument;  // a NaN or inf in any of them
     if (queue_.full()) return Status::QueueFull;
-    if (!running_ && queue_.empty()) status_ = Status::Ok;
-    Segment s = {k, cm, absOf(v), deg, dps, durS};
-    if (k == SegmentKind::Drive) s.speedCmS = v;
+    if (!st_.running && queue_.empty()) st_.status = Status::Ok;
+    Segment s;
+    s.kind = k;
+    s.distanceCm = a;
+    s.speedCmS = v;
+    s.headingDeltaDeg = deg;
     queue_.push(s);
     return Status::Ok;
   }
@@ -180,94 +220,42 @@ class MotionPlanner {
   bool startNext(uint32_t nowUs) {
     Segment s;
     if (!queue_.pop(s)) return false;
-    seg_ = s;
-    running_ = true;
-    status_ = Status::Busy;
-    segStartUs_ = nowUs;
-    segUs_ = 0;
-    settleUs_ = 0;
-    stallUs_ = 0;
     // Rolling on from a distance segment: what was driven past its end belongs to this one.
-    doneCm_ = carry_ ? doneCm_ - carryFromCm_ : 0.0f;
-    carry_ = false;
-    startTarget_ = targetDeg_;
-    currentTarget_ = targetDeg_;
-    if (seg_.kind != SegmentKind::Drive && !(seg_.speedCmS > 0.0f)) seg_.speedCmS = cfg_.cruiseSpeedCmS;
+    st_.doneCm = st_.carry ? st_.doneCm - absOf(st_.seg.distanceCm) : 0.0f;
+    st_.carry = false;
+    st_.seg = s;
+    st_.running = true;
+    st_.status = Status::Busy;
+    st_.segStartUs = nowUs;
+    st_.settleS = st_.stallS = 0.0f;
+    st_.startTarget = st_.currentTarget = st_.targetDeg;
+    const float m = motors_.maxYawRateDps();
+    const float limit = cfg_.turnRateLimitDps > 0.0f && cfg_.turnRateLimitDps < m ? cfg_.turnRateLimitDps : m;
     pid_.reset();
-    pid_.setOutputLimit(turnLimitDps());
-    timeoutUs_ = secondsToUs(cfg_.timeoutFactor * expectedS() + cfg_.timeoutMarginS);
-    if (seg_.kind == SegmentKind::Drive && seg_.durationS <= 0.0f) timeoutUs_ = 0xFFFFFFFFu;
+    pid_.setOutputLimit(limit);
+    // Timeout = factor x the time the segment should take + a margin.
+    const float turnS = absOf(st_.seg.headingDeltaDeg) / maxOf(limit, 1.0f);
+    float expectS = st_.seg.durationS;
+    if (isPath(st_.seg.kind)) {
+      const float v = st_.seg.speedCmS;
+      expectS = absOf(st_.seg.distanceCm) / maxOf(v, cfg_.minSpeedCmS) + v / accelCmS2() +
+                (st_.seg.kind == SegmentKind::Arc ? turnS : 0.0f);
+    } else if (st_.seg.kind == SegmentKind::Turn) {
+      expectS = absOf(st_.seg.headingDeltaDeg) / maxOf(0.5f * limit, 1.0f) + 1.0f;
+    } else if (st_.seg.kind == SegmentKind::Pause) {
+      halt();
+    }
+    st_.timeoutS = cfg_.timeoutFactor * expectS + cfg_.timeoutMarginS;
+    if (st_.seg.kind == SegmentKind::Drive && !(st_.seg.durationS > 0.0f)) st_.timeoutS = 3e38f;  // until stop()
     return true;
   }
 
-  float turnLimitDps() const {
-    const float m = motors_.maxYawRateDps();
-    return cfg_.turnRateLimitDps > 0.0f && cfg_.turnRateLimitDps < m ? cfg_.turnRateLimitDps : m;
-  }
-
-  float expectedS() const {
-    switch (seg_.kind) {
-      case SegmentKind::Straight:
-      case SegmentKind::Arc: {
-        const float v = seg_.speedCmS;
-        const float ramp = cfg_.accelCmS2 > 0.0f ? v / cfg_.accelCmS2 : 0.0f;
-        const float move = absOf(seg_.distanceCm) / (v > cfg_.minSpeedCmS ? v : cfg_.minSpeedCmS);
-        return move + ramp + (seg_.kind == SegmentKind::Arc ? absOf(seg_.headingDeltaDeg) / maxOf(turnLimitDps(), 1.0f) : 0.0f);
-      }
-      case SegmentKind::Turn: return absOf(seg_.headingDeltaDeg) / maxOf(0.5f * turnLimitDps(), 1.0f) + 1.0f;
-      case SegmentKind::Drive:
-      case SegmentKind::Pause: return seg_.durationS;
-      case SegmentKind::None: break;
-    }
-    return 0.0f;
-  }
-
   // Speed along a ramp in, cruise and ramp out to the end of the remaining distance.
-  float rampSpeed(float dtS, float remainingCm) {
-    const float a = cfg_.accelCmS2 > 0.0f ? cfg_.accelCmS2 : 1e6f;
-    float v = minOf(seg_.speedCmS, sqrtf(2.0f * a * maxOf(remainingCm, 0.0f)));
-    v = maxOf(v, minOf(cfg_.minSpeedCmS, seg_.speedCmS));
-    const float up = absOf(speedCmS_) + a * dtS;
-    return minOf(v, up);
-  }
-
-  Status updateDistance(float dtS, float yawDeg, uint32_t nowUs) {
-    const float total = absOf(seg_.distanceCm);
-    const float v = rampSpeed(dtS, total - doneCm_);
-    // End when the next step would pass the goal by more than it falls short now.
-    if (doneCm_ + 0.5f * v * dtS >= total) return finish(nowUs);
-    const float frac = total > 0.0f ? doneCm_ / total : 1.0f;
-    currentTarget_ = startTarget_ + seg_.headingDeltaDeg * frac;
-    const float feedForwardDps = total > 0.0f ? seg_.headingDeltaDeg / total * v : 0.0f;
-    const float sign = seg_.distanceCm < 0.0f ? -1.0f : 1.0f;
-    command(sign * v, feedForwardDps, dtS, yawDeg);
-    return Status::Busy;
-  }
-
-  Status updateTurn(float dtS, float yawDeg, uint32_t nowUs) {
-    currentTarget_ = startTarget_ + seg_.headingDeltaDeg;
-    // The yaw is continuous, so the rotation still to go is the plain difference: turn(270) turns
-    // 270 deg CCW and turn(360) a full circle, where a wrapped error would take the short way or
-    // see nothing to do. The PID gets a target at most 170 deg ahead, which it drives toward.
-    const float togo = currentTarget_ - yawDeg;
-    const float err = absOf(togo);
-    const uint32_t stepUs = secondsToUs(dtS);
-    settleUs_ = (err < cfg_.turnToleranceDeg && absOf(rateDps_) < cfg_.turnRateToleranceDps) ? settleUs_ + stepUs : 0;
-    if (settleUs_ >= secondsToUs(cfg_.turnSettleS)) return finish(nowUs);
-    stallUs_ = (err > cfg_.stallErrorDeg && absOf(rateDps_) < cfg_.stallRateDps) ? stallUs_ + stepUs : 0;
-    if (stallUs_ >= secondsToUs(cfg_.stallTimeS)) return fail(Status::Stalled);
-    command(0.0f, 0.0f, dtS, yawDeg, yawDeg + clamp(togo, -170.0f, 170.0f));
-    return Status::Busy;
-  }
-
-  Status updateDrive(float dtS, float yawDeg, uint32_t nowUs) {
-    if (seg_.durationS > 0.0f && segUs_ >= secondsToUs(seg_.durationS)) return finish(nowUs);
-    currentTarget_ += seg_.yawRateDps * dtS;
-    const float a = cfg_.accelCmS2 > 0.0f ? cfg_.accelCmS2 : 1e6f;
-    const float want = seg_.speedCmS;
-    const float v = speedCmS_ + clamp(want - speedCmS_, -a * dtS, a * dtS);
-    command(v, seg_.yawRateDps, dtS, yawDeg);
-    return Status::Busy;
+  float rampSpeed(float dtS, float remainingCm) const {
+    const float a = accelCmS2();
+    float v = minOf(st_.seg.speedCmS, sqrtf(2.0f * a * maxOf(remainingCm, 0.0f)));
+    v = maxOf(v, minOf(cfg_.minSpeedCmS, st_.seg.speedCmS));
+    return minOf(v, absOf(st_.speedCmS) + a * dtS);
   }
 
   // Heading PID plus feed-forward. What gets integrated is the speed of what the mixer actually
@@ -275,46 +263,38 @@ class MotionPlanner {
   // robot moves at the mean of its wheels. While turning, the wheels run at c - y and c + y, and on
   // a curved servo response their mean speed is not the speed at c (5 % off on a 30 cm circle with
   // the GNBot's measured curve), so integrating speedCmS(c) would misjudge every arc.
-  void command(float signedSpeedCmS, float feedForwardDps, float dtS, float yawDeg) {
-    command(signedSpeedCmS, feedForwardDps, dtS, yawDeg, currentTarget_);
-  }
   void command(float signedSpeedCmS, float feedForwardDps, float dtS, float yawDeg, float pidTargetDeg) {
-    const float corr = pid_.updateHeading(pidTargetDeg, yawDeg, dtS, lastSaturated_);
-    const float forwardRadS = speed_.commandRadS(signedSpeedCmS);
-    const MixResult m = motors_.drive(forwardRadS, feedForwardDps + corr);
-    lastSaturated_ = m.yawSaturated;
-    speedCmS_ = signedSpeedCmS;
+    const float corr = pid_.updateHeading(pidTargetDeg, yawDeg, dtS, st_.lastSaturated);
+    const MixResult m = motors_.drive(speed_.commandRadS(signedSpeedCmS), feedForwardDps + corr);
+    st_.lastSaturated = m.yawSaturated;
+    st_.speedCmS = signedSpeedCmS;
     // The left wheel rolls forward for a negative contribution (mixer: left = y - c, right = y + c).
-    lastSpeedCmS_ = 0.5f * (speed_.speedCmS(-m.leftRadS) + speed_.speedCmS(m.rightRadS));
+    st_.lastSpeedCmS = 0.5f * (speed_.speedCmS(-m.leftRadS) + speed_.speedCmS(m.rightRadS));
   }
 
-  Status finish(uint32_t nowUs) {
-    (void)nowUs;
-    if (seg_.kind == SegmentKind::Turn || seg_.kind == SegmentKind::Arc) targetDeg_ = startTarget_ + seg_.headingDeltaDeg;
-    else if (seg_.kind == SegmentKind::Drive) targetDeg_ = currentTarget_;
-    running_ = false;
+  // Motors off, nothing rolling.
+  void halt() {
+    motors_.stop();
+    st_.speedCmS = 0.0f;
+    st_.lastSpeedCmS = 0.0f;
+  }
+
+  Status finish() {
+    if (st_.seg.kind == SegmentKind::Turn || st_.seg.kind == SegmentKind::Arc) st_.targetDeg = st_.startTarget + st_.seg.headingDeltaDeg;
+    else if (st_.seg.kind == SegmentKind::Drive) st_.targetDeg = st_.currentTarget;
+    st_.running = false;
     const bool more = !queue_.empty();
-    // Keep rolling into a following distance segment; otherwise stop the wheels.
-    const bool distance = seg_.kind == SegmentKind::Straight || seg_.kind == SegmentKind::Arc;
-    const bool rollOn = more && distance &&
-                        (queue_.oldest().kind == SegmentKind::Straight || queue_.oldest().kind == SegmentKind::Arc);
-    if (rollOn) {
-      carry_ = true;
-      carryFromCm_ = absOf(seg_.distanceCm);
-    } else {
-      motors_.stop();
-      speedCmS_ = 0.0f;
-      lastSpeedCmS_ = 0.0f;
-    }
-    status_ = more ? Status::Busy : Status::Ok;
-    return status_;
+    // Keep rolling into a following distance segment the same way round; otherwise stop.
+    st_.carry = more && isPath(st_.seg.kind) && isPath(queue_.oldest().kind) &&
+             (st_.seg.distanceCm < 0.0f) == (queue_.oldest().distanceCm < 0.0f);
+    if (!st_.carry) halt();
+    st_.status = more ? Status::Busy : Status::Ok;
+    return st_.status;
   }
 
   Status fail(Status why) {
-    targetDeg_ = seg_.kind == SegmentKind::Turn ? startTarget_ + seg_.headingDeltaDeg : currentTarget_;
     stop();
-    lastSpeedCmS_ = 0.0f;
-    status_ = why;
+    st_.status = why;
     return why;
   }
 
@@ -323,14 +303,18 @@ class MotionPlanner {
   Pid pid_;
   PlannerConfig cfg_;
   RingBuffer<Segment, kQueueSize> queue_;
-  Segment seg_ = {SegmentKind::None, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f};
-  Status status_ = Status::Ok;
-  uint32_t lastUs_ = 0, segStartUs_ = 0, segUs_ = 0, timeoutUs_ = 0, settleUs_ = 0, stallUs_ = 0;
-  float targetDeg_ = 0.0f, startTarget_ = 0.0f, currentTarget_ = 0.0f;
-  float lastYaw_ = 0.0f, rateDps_ = 0.0f;
-  float doneCm_ = 0.0f, speedCmS_ = 0.0f, lastSpeedCmS_ = 0.0f;
-  float carryFromCm_ = 0.0f;
-  bool running_ = false, haveLast_ = false, begun_ = false, lastSaturated_ = false, carry_ = false;
+  // Everything that changes while running: plain data, so the constructor zeroes it in one go
+  // (on AVR, member-by-member initialisation costs 4 bytes of flash per byte of state).
+  struct State {
+    Segment seg;
+    uint32_t lastUs, segStartUs;
+    float timeoutS, settleS, stallS;          // s
+    float targetDeg, startTarget, currentTarget, lastYaw, rateDps;  // deg, deg/s
+    float doneCm, speedCmS, lastSpeedCmS;     // cm, cm/s
+    Status status;
+    bool running, begun, lastSaturated, carry;
+  };
+  State st_;
 };
 
 }  // namespace encoderless

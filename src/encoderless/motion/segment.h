@@ -30,13 +30,18 @@ inline FlashStr toString(SegmentKind k) {
   return ENCODERLESS_FSTR("?");
 }
 
+/// 13 bytes: no kind needs more than three numbers, so pairs that never meet share storage.
 struct Segment {
   SegmentKind kind;
-  float distanceCm;       ///< Straight/Arc: signed (negative = backward)
-  float speedCmS;         ///< Straight/Arc/Drive: magnitude (Drive: signed), cm/s
-  float headingDeltaDeg;  ///< Turn/Arc: change of the heading target, deg (CCW positive)
-  float yawRateDps;       ///< Drive: turn rate, deg/s
-  float durationS;        ///< Pause: time; Drive: 0 = until stop()
+  union {
+    float distanceCm;  ///< Straight/Arc: signed (negative = backward), cm
+    float durationS;   ///< Pause: time; Drive: time, 0 = until stop(); s
+  };
+  float speedCmS;  ///< Straight/Arc: magnitude (> 0); Drive: signed; cm/s
+  union {
+    float headingDeltaDeg;  ///< Turn/Arc: change of the heading target, deg (CCW positive)
+    float yawRateDps;       ///< Drive: turn rate of the heading target, deg/s
+  };
 };
 
 }  // namespace encoderless

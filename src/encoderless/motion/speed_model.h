@@ -54,39 +54,34 @@ class SpeedModel {
 
   /// Signed speed (cm/s, positive = forward) for a signed command (rad/s). Beyond the last point
   /// the last segment's slope continues (the mixer limits the command anyway). 0 when invalid.
-  float speedCmS(float commandRadS) const {
-    if (!valid() || !isFiniteF(commandRadS)) return 0.0f;
-    const uint8_t d = commandRadS < 0.0f ? 1 : 0;
-    const float s = interpolate(cmd_[d], spd_[d], count_[d], absOf(commandRadS));
-    return commandRadS < 0.0f ? -s : s;
-  }
+  float speedCmS(float commandRadS) const { return lookup(commandRadS, false); }
 
   /// Signed command (rad/s) that gives the signed speed (cm/s); the inverse of speedCmS().
-  float commandRadS(float speedCmS) const {
-    if (!valid() || !isFiniteF(speedCmS)) return 0.0f;
-    const uint8_t d = speedCmS < 0.0f ? 1 : 0;
-    const float c = interpolate(spd_[d], cmd_[d], count_[d], absOf(speedCmS));
-    return speedCmS < 0.0f ? -c : c;
-  }
+  float commandRadS(float speedCmS) const { return lookup(speedCmS, true); }
 
   /// Point i (0..pointCount-1) of a direction, for reports and storage.
   float pointCommandRadS(bool backward, uint8_t i) const { return cmd_[backward ? 1 : 0][i]; }
   float pointSpeedCmS(bool backward, uint8_t i) const { return spd_[backward ? 1 : 0][i]; }
 
  private:
-  // y(x) on the polyline (0,0), (xs[0],ys[0]), ... with xs ascending, extended past the end.
-  static float interpolate(const float* xs, const float* ys, uint8_t n, float x) {
+  // y(x) on the polyline (0,0), (x0,y0), ... of the direction of x's sign, x's points ascending,
+  // extended past the end; inverse swaps the axes (both are ascending).
+  float lookup(float x, bool inverse) const {
+    if (!valid() || !isFiniteF(x)) return 0.0f;
+    const uint8_t d = x < 0.0f ? 1 : 0;
+    const float* xs = inverse ? spd_[d] : cmd_[d];
+    const float* ys = inverse ? cmd_[d] : spd_[d];
+    const float ax = absOf(x);
     float x0 = 0.0f, y0 = 0.0f;
-    for (uint8_t i = 0; i < n; ++i) {
-      if (x <= xs[i] || i + 1 == n) {
-        const float dx = xs[i] - x0;
-        if (dx <= 0.0f) return ys[i];
-        return y0 + (ys[i] - y0) * (x - x0) / dx;
-      }
+    uint8_t i = 0;
+    while (i + 1 < count_[d] && ax > xs[i]) {
       x0 = xs[i];
       y0 = ys[i];
+      ++i;
     }
-    return 0.0f;
+    const float dx = xs[i] - x0;
+    const float y = dx > 0.0f ? y0 + (ys[i] - y0) * (ax - x0) / dx : ys[i];
+    return d ? -y : y;
   }
 
   float cmd_[2][kMaxPoints] = {};
