@@ -4,6 +4,8 @@
 #ifndef ENCODERLESS_CORE_FLASH_STRING_H
 #define ENCODERLESS_CORE_FLASH_STRING_H
 
+#include <stdint.h>
+
 #if defined(__AVR__)
 #include <avr/pgmspace.h>
 class __FlashStringHelper;
@@ -18,5 +20,29 @@ typedef const char* FlashStr;
 }  // namespace encoderless
 #define ENCODERLESS_FSTR(s) (s)
 #endif
+
+namespace encoderless {
+namespace detail {
+inline char flashByte(const char* p) {
+#if defined(__AVR__)
+  return char(pgm_read_byte(p));
+#else
+  return *p;
+#endif
+}
+}  // namespace detail
+
+/// Entry i of a list of strings packed one after another, each ended by its NUL (a literal like
+/// "ok\0busy\0"), or nullptr if that entry is empty. i must be below the number of entries. For
+/// name lookups: a switch of returns would become a table of pointers that avr-gcc keeps in RAM.
+inline FlashStr packedFlashString(FlashStr packed, uint8_t i) {
+  const char* p = reinterpret_cast<const char*>(packed);
+  for (; i > 0; --i)
+    while (detail::flashByte(p++) != 0) {
+    }
+  return detail::flashByte(p) != 0 ? reinterpret_cast<FlashStr>(p) : nullptr;
+}
+
+}  // namespace encoderless
 
 #endif  // ENCODERLESS_CORE_FLASH_STRING_H

@@ -51,40 +51,23 @@ enum class Status : uint8_t {
 
 /// Readable name of a status ("ok", "bus timeout", ...), stored in flash on AVR.
 inline FlashStr toString(Status s) {
-  switch (s) {
-    case Status::Ok: return ENCODERLESS_FSTR("ok");
-    case Status::Busy: return ENCODERLESS_FSTR("busy");
-    case Status::Timeout: return ENCODERLESS_FSTR("timeout");
-    case Status::InvalidArgument: return ENCODERLESS_FSTR("invalid argument");
-    case Status::NotStarted: return ENCODERLESS_FSTR("not started");
-    case Status::Aborted: return ENCODERLESS_FSTR("aborted");
-    case Status::NoData: return ENCODERLESS_FSTR("no data");
-    case Status::BusNack: return ENCODERLESS_FSTR("bus nack");
-    case Status::BusTimeout: return ENCODERLESS_FSTR("bus timeout");
-    case Status::BusError: return ENCODERLESS_FSTR("bus error");
-    case Status::NoDevice: return ENCODERLESS_FSTR("no device at address");
-    case Status::WrongDevice: return ENCODERLESS_FSTR("wrong device identity");
-    case Status::DeviceReset: return ENCODERLESS_FSTR("device reset, re-initialised");
-    case Status::FifoOverflow: return ENCODERLESS_FSTR("fifo overflow");
-    case Status::VerifyFailed: return ENCODERLESS_FSTR("verify failed");
-    case Status::OutOfRange: return ENCODERLESS_FSTR("out of range");
-    case Status::TooClose: return ENCODERLESS_FSTR("too close");
-    case Status::SensorAbsent: return ENCODERLESS_FSTR("sensor absent or shorted");
-    case Status::NotEnoughData: return ENCODERLESS_FSTR("not enough data");
-    case Status::Outliers: return ENCODERLESS_FSTR("outliers");
-    case Status::Moved: return ENCODERLESS_FSTR("robot moved");
-    case Status::NoWall: return ENCODERLESS_FSTR("no wall");
-    case Status::NoMotion: return ENCODERLESS_FSTR("no motion");
-    case Status::Stalled: return ENCODERLESS_FSTR("stalled");
-    case Status::NoOscillation: return ENCODERLESS_FSTR("no sustained oscillation");
-    case Status::Saturated: return ENCODERLESS_FSTR("saturated");
-    case Status::QueueFull: return ENCODERLESS_FSTR("queue full");
-    case Status::Empty: return ENCODERLESS_FSTR("empty");
-    case Status::Corrupt: return ENCODERLESS_FSTR("corrupt");
-    case Status::OldVersion: return ENCODERLESS_FSTR("old version");
-    case Status::WriteFailed: return ENCODERLESS_FSTR("write failed");
-  }
-  return ENCODERLESS_FSTR("unknown");
+  // One name per code in numeric order, empty for the unused numbers; a new code appends its name
+  // here. (A switch would become a table of 44 pointers in RAM on AVR.)
+  const uint8_t i = uint8_t(s);
+  const FlashStr name = i > uint8_t(Status::WriteFailed) ? nullptr : packedFlashString(ENCODERLESS_FSTR(
+      "ok\0busy\0timeout\0invalid argument\0not started\0aborted\0no data\0"                      //  0-6
+      "\0\0\0"                                                                                   //  7-9
+      "bus nack\0bus timeout\0bus error\0no device at address\0wrong device identity\0"          // 10-14
+      "device reset, re-initialised\0fifo overflow\0verify failed\0"                            // 15-17
+      "\0\0"                                                                                     // 18-19
+      "out of range\0too close\0sensor absent or shorted\0not enough data\0outliers\0"          // 20-24
+      "\0\0\0\0\0"                                                                               // 25-29
+      "robot moved\0no wall\0no motion\0stalled\0no sustained oscillation\0saturated\0"        // 30-35
+      "queue full\0"                                                                             // 36
+      "\0\0\0"                                                                                   // 37-39
+      "empty\0corrupt\0old version\0write failed"),                                             // 40-43
+      i);
+  return name != nullptr ? name : ENCODERLESS_FSTR("unknown");
 }
 
 /// True for Ok only.
