@@ -49,11 +49,18 @@ struct Rig {
     SelfCalibration<SimRobot> cal(robot, cfg);
     cal.begin(now(), rec);
     Status s = Status::Busy;
+    CalibStep last = CalibStep::Idle;
     for (double t = 0; t < maxS && s == Status::Busy; t += 0.005) {
       world.advanceBy(5000);
       s = cal.update(now());
+      if (cal.step() != last) {
+        last = cal.step();
+        printf("  %6.2f s  %s\n", cal.elapsedSeconds(now()), toString(last));
+      }
     }
     step = cal.failedStep();
+    printf("  gyro scale: %u sightings, %.2f deg for 360; scale %.4f\n", cal.scaleSightings(), cal.scaleMeasuredDeg(),
+           rec.gyroScale);
     durationS = cal.elapsedSeconds(now());
     failedMotor = cal.failedMotor();
     return s;

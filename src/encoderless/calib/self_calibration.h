@@ -5,6 +5,8 @@
 //      sees the rotation the driven wheel causes);
 //   C  top of the linear region of each motor and direction -> the servo maps;
 //   D  yaw PID auto-tune (relay by default, the thesis's Kp/1.5 search as an option);
+//   (beyond the thesis) the gyro's scale factor: one turn of 360 deg past the wall, which the IR
+//      ranger sees twice; the angle between the two sightings of the wall's normal is 360 deg;
 //   E  linear speed at two speeds, forward and backward, from the slope of the IR distance while
 //      driving at the wall and away from it with the heading held -> the speed model.
 // The robot turns back to face the wall between steps. Every step is bounded in time; a failure
@@ -29,6 +31,7 @@
 #include "../motor/mixer.h"
 #include "../motor/servo_map.h"
 #include "../sense/approach_speed.h"
+#include "../sense/sharp_ir_model.h"
 #include "calibration_record.h"
 
 namespace encoderless {
@@ -44,7 +47,8 @@ enum class CalibStep : uint8_t {
   LinearSpeed,  ///< E
   FaceWall,     ///< turning back to the starting heading between steps
   Done,
-  Failed
+  Failed,
+  GyroScale     ///< one slow turn past the wall and back to it: the gyro's scale factor
 };
 
 inline FlashStr toString(CalibStep s) {
@@ -59,6 +63,7 @@ inline FlashStr toString(CalibStep s) {
     case CalibStep::FaceWall: return ENCODERLESS_FSTR("facing the wall");
     case CalibStep::Done: return ENCODERLESS_FSTR("done");
     case CalibStep::Failed: return ENCODERLESS_FSTR("failed");
+    case CalibStep::GyroScale: return ENCODERLESS_FSTR("gyro scale at the wall");
   }
   return ENCODERLESS_FSTR("?");
 }
@@ -106,6 +111,11 @@ struct SelfCalibrationConfig {
   // facing the wall
   float faceToleranceDeg = 1.0f;
   float faceTimeoutS = 6.0f;
+  // gyro scale (default mode only; the thesis did not calibrate it)
+  bool gyroScale = true;
+  float scaleTurnDps = 90.0f;     ///< rate of the measuring turn, deg/s
+  float scaleMarginDeg = 60.0f;   ///< the turn starts this far before the wall's normal
+  float scaleBandCm = 4.0f;       ///< the wall is "seen" closer than the facing distance + this
   // E, default
   float slowRadS = 0.3f;          ///< the two per-wheel commands, rad/s (clamped to the motors' limit)
   float fastRadS = 1.0f;
@@ -135,6 +145,8 @@ class SelfCalibration {
     failMotor_ = 0xFF;
     failPulseUs_ = 0;
     rec_->stepsDone = 0;
+    robot_.imu.setScaleCorrection(rec_->gyroScale);  // the scale step measures relative to it
+    robot_.ir.setModel(SharpIrModel(rec_->irKVoltCm, rec_->irCVolt));  // this sensor's fit, if stored
     robot_.motors.stop();
     robot_.imu.setStationary(false);
     enter(CalibStep::WallCheck, nowUs);
@@ -154,6 +166,7 @@ class SelfCalibration {
       case CalibStep::TopSpeed: motors(); break;
       case CalibStep::Tune: tune(); break;
       case CalibStep::LinearSpeed: speed(); break;
+      case CalibStep::GyroScale: scale(); break;
       case CalibStep::FaceWall: face(); break;
       default: break;
     }
@@ -179,6 +192,9 @@ class SelfCalibration {
   uint16_t failedPulseUs() const { return failPulseUs_; }
   /// The heading (deg) the robot faced the wall with, after step A.
   float wallHeadingDeg() const { return wallHeading_; }
+  /// Gyro-scale step: wall sightings found (2 = measured) and the gyro angle between them (deg).
+  uint8_t scaleSightings() const { return pass_; }
+  float scaleMeasuredDeg() const { return pass_ == 2 ? mid_[1] - mid_[0] : NAN; }
   /// Ku/Tu of step D (status Ok when it succeeded).
   const TuningResult& tuning() const { return tuning_; }
 
@@ -574,6 +590,7 @@ class SelfCalibration {
       CalibStep next = afterFace_;
       enter(next, now_);
       if (next == CalibStep::Tune) startTune();
+      else if (next == CalibStep::GyroScale) startScale();
       else if (next == CalibStep::LinearSpeed) startSpeed();
       else finishAll();
       return;
@@ -635,6 +652,80 @@ class SelfCalibration {
     rec_->pidRule = uint8_t(rule);
     rec_->stepsDone |= kStepPidTune;
     if (!cfg_.thesisTune) rec_->stepsDone |= kStepRelayTuner;
+    faceThen(cfg_.gyroScale && !cfg_.thesisGyro ? CalibStep::GyroScale : CalibStep::LinearSpeed, tuning_.gains);
+  }
+
+  // ---------------------------------------------------------------- gyro scale
+  // Facing the wall at distance d0, turn back by the margin, then turn steadily by 360 deg plus
+  // twice the margin. The IR distance dips below d0 + band twice, symmetrically about the wall's
+  // normal each time; the gyro angle between the two dips' middles is what it reads for 360 deg.
+  // The ranger's filter lag shifts both middles alike (same rate, same direction) and cancels.
+  void startScale() {
+    const float d = robot_.ir.distanceCm();
+    if (robot_.ir.status() != Status::Ok) {  // no clean reading: keep the scale, go on
+      faceThen(CalibStep::LinearSpeed, tuning_.gains);
+      return;
+    }
+    scaleLevelCm_ = d + cfg_.scaleBandCm;
+    pass_ = 0;
+    below_ = false;
+    mid_[0] = mid_[1] = NAN;
+    target_ = wallHeading_ - cfg_.scaleMarginDeg;
+    pid_.reset();
+    startPhase(0);  // 0: back to the start angle; 1: the measuring turn
+    lastUs_ = now_;
+    settleUs_ = 0;
+  }
+
+  void scale() {
+    const float dtS = elapsedS(now_, lastUs_);
+    lastUs_ = now_;
+    const float span = 360.0f + 2.0f * cfg_.scaleMarginDeg;
+    if (phase_ == 1) {
+      target_ += cfg_.scaleTurnDps * dtS;
+      fraction_ = (target_ - (wallHeading_ - cfg_.scaleMarginDeg)) / span;
+    }
+    if (stepS() > 4.0f + 2.0f * span / cfg_.scaleTurnDps) {
+      fail(Status::Timeout);
+      return;
+    }
+    const float ff = phase_ == 1 ? cfg_.scaleTurnDps : 0.0f;
+    const float cmd = ff + pid_.updateHeading(target_, yaw(), dtS, robot_.motors.last().yawSaturated);
+    robot_.motors.drive(0.0f, cmd);
+    if (phase_ == 0) {
+      const bool there = absOf(angleDiffDeg(target_, yaw())) < 2.0f;
+      settleUs_ = there ? settleUs_ + secondsToUs(dtS) : 0;
+      if (settleUs_ > 200000u) {
+        startPhase(1);
+        target_ = yaw();
+        below_ = false;
+      }
+      return;
+    }
+    if (irFresh_) {
+      const float d = robot_.ir.distanceCm();
+      const bool near = (robot_.ir.status() == Status::Ok || robot_.ir.status() == Status::TooClose) &&
+                        d < scaleLevelCm_;
+      const float y = yaw();
+      if (near != below_ && pass_ < 2) {
+        if (near) {
+          downDeg_ = y;
+        } else if (y - downDeg_ > 5.0f) {  // a real dip, not a glint
+          mid_[pass_++] = 0.5f * (downDeg_ + y);
+        }
+        below_ = near;
+      }
+    }
+    if (pass_ < 2 && target_ - (wallHeading_ - cfg_.scaleMarginDeg) < span) return;
+    robot_.motors.stop();
+    const float measured = mid_[1] - mid_[0];
+    if (pass_ == 2 && measured > 300.0f && measured < 420.0f) {
+      const float k = 360.0f / measured;
+      rec_->gyroScale *= k;
+      robot_.imu.setScaleCorrection(rec_->gyroScale);
+      // The normal, in the corrected frame: k times its raw angle from here.
+      wallHeading_ = yaw() + k * (mid_[1] - yaw());
+    }  // else: the wall was not seen twice; the scale stays as it was
     faceThen(CalibStep::LinearSpeed, tuning_.gains);
   }
 
@@ -785,6 +876,10 @@ class SelfCalibration {
   Status speedFail_ = Status::Ok;
   CalibStep step_ = CalibStep::Idle, failedStep_ = CalibStep::Idle, afterFace_ = CalibStep::Done;
   uint32_t startUs_ = 0, stepStartUs_ = 0, phaseUs_ = 0, markUs_ = 0, lastUs_ = 0, settleUs_ = 0, now_ = 0;
+  float scaleLevelCm_ = 0.0f, target_ = 0.0f, downDeg_ = 0.0f;
+  float mid_[2] = {0.0f, 0.0f};
+  uint8_t pass_ = 0;
+  bool below_ = false;
   float fraction_ = 0.0f, mark_ = 0.0f, ema_ = 0.0f, wallHeading_ = 0.0f, speedSum_ = 0.0f, maxFwdRadS_ = 0.0f;
   uint16_t pulseUs_ = 0, edgePulseUs_ = 0, failPulseUs_ = 0;
   uint16_t sideEdge_[4] = {0, 0, 0, 0};

@@ -1,0 +1,10 @@
+// main_job: examples/SelfCalibrate on the virtual robot (see selfcal_job.cpp, population.cpp).
+#include "jobs.h"
+
+int main(int argc, char** argv) {
+  const mainjob::JobOptions o = mainjob::parseJobOptions(
+      argc, argv,
+      "usage: main_job [--robot FILE] [--seed N] [--out DIR] [--eeprom FILE] [--start-cm D] [--start-angle DEG]\n"
+      "                [--calibrate-only] [--drift-cycles N] [--wall-bounce-s S] [--population N [--jobs J]] [--echo]\n");
+  return o.population > 0 ? mainjob::populationJob(o) : mainjob::selfCalibrationJob(o);
+}
