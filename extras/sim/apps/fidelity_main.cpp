@@ -1,7 +1,7 @@
 // `fidelity`: runs the simulated versions of the real GNBot experiments, compares each with the
 // data (one row per comparison), writes SVG plots of simulated against real curves, and ends with
 // "fidelity: N of M rows within tolerance"; exit status 0 only if all are.
-//   fidelity [--data DIR] [--robots DIR] [--out DIR] [--seed N] [--results] [--derive]
+//   fidelity [--data DIR] [--robots DIR] [--out DIR] [--seed N] [--only GROUPS] [--results] [--derive]
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -16,11 +16,13 @@ namespace {
 
 void usage() {
   std::printf(
-      "usage: fidelity [--data DIR] [--robots DIR] [--out DIR] [--seed N] [--results] [--derive]\n"
+      "usage: fidelity [--data DIR] [--robots DIR] [--out DIR] [--seed N] [--only GROUPS] [--results] [--derive]\n"
       "  --data DIR    real GNBot logs (default %s)\n"
       "  --robots DIR  robot files (default %s/robots)\n"
       "  --out DIR     SVG plots (default build/sim/fidelity; '' = none)\n"
       "  --seed N      noise seed (default 1)\n"
+      "  --only GROUPS comma-separated subset of sweep,ir,speed,gyro (default all; the verdict then\n"
+      "                covers only those)\n"
       "  --results     also print one 'RESULT PASS|FAIL fidelity:...' line per row (for test/run)\n"
       "  --derive      print the model parameters derived from the data, and exit\n",
       EL_SIM_GNBOT_DATA_DIR, EL_SIM_DIR);
@@ -41,6 +43,7 @@ int main(int argc, char** argv) {
   o.robotsDir = std::string(EL_SIM_DIR) + "/robots";
   o.outDir = std::string(EL_SIM_DIR) + "/../../build/sim/fidelity";
   bool results = false, derive = false;
+  std::string only = "sweep,ir,speed,gyro";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -55,6 +58,7 @@ int main(int argc, char** argv) {
     else if (a == "--out") o.outDir = next();
     else if (a == "--seed") o.seed = uint32_t(std::strtoul(next().c_str(), nullptr, 10));
     else if (a == "--results") results = true;
+    else if (a == "--only") only = "," + next() + ",";
     else if (a == "--derive") derive = true;
     else {
       usage();
@@ -71,10 +75,11 @@ int main(int argc, char** argv) {
 
   std::vector<sim::RowGroup> groups;
   try {
-    for (auto& g : sim::pivotSweepGroups(o)) groups.push_back(g);
-    for (auto& g : sim::irGroups(o)) groups.push_back(g);
-    for (auto& g : sim::straightSpeedGroups(o)) groups.push_back(g);
-    for (auto& g : sim::gyroGroups(o)) groups.push_back(g);
+    auto want = [&](const char* g) { return only.find(g) != std::string::npos; };
+    if (want("sweep")) for (auto& g : sim::pivotSweepGroups(o)) groups.push_back(g);
+    if (want("ir")) for (auto& g : sim::irGroups(o)) groups.push_back(g);
+    if (want("speed")) for (auto& g : sim::straightSpeedGroups(o)) groups.push_back(g);
+    if (want("gyro")) for (auto& g : sim::gyroGroups(o)) groups.push_back(g);
   } catch (const std::exception& e) {
     std::printf("fidelity: error: %s\n", e.what());
     std::printf("fidelity: 0 of 1 rows within tolerance\n");

@@ -102,5 +102,6 @@ TEST_CASE("the truth recorder writes a CSV sample every period") {
   CHECK(csv.compare(0, 47, "t_s,x_cm,y_cm,heading_deg,left_cm_s,right_cm_s\n") == 0);
   CHECK(rec.samples().back().xCm > 5);  // 1.15 rad/s x 9 cm ~ 10 cm/s after the ramp
   CHECK(std::fabs(rec.samples().back().leftCmS - rec.samples().back().rightCmS) < 1.5);
+  REQUIRE(makeDirs(EL_OUT_DIR));
   REQUIRE(rec.writeCsv(std::string(EL_OUT_DIR) + "/truth.csv"));
 }

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "robot_board.h"
+#include "recorder.h"
 #include "robot_config.h"
 
 using namespace sim;
@@ -83,7 +84,7 @@ TEST_CASE("EEPROM: 4096 erased bytes, saved and loaded through a file") {
   b.eeprom()[4095] = 1;
   const std::string path = std::string(EL_OUT_DIR) + "/eeprom_test.bin";
   std::remove(path.c_str());
-  std::system((std::string("mkdir -p '") + EL_OUT_DIR + "'").c_str());
+  REQUIRE(makeDirs(EL_OUT_DIR));
   REQUIRE(b.saveEeprom(path));
   World w2(gnbot(), 1);
   RobotBoard c(w2);

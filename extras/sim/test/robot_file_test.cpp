@@ -5,6 +5,7 @@
 #include <fstream>
 #include <string>
 
+#include "recorder.h"
 #include "robot_config.h"
 #include "world.h"
 
@@ -75,8 +76,7 @@ TEST_CASE("errors say file, line and what is wrong") {
 TEST_CASE("tables: columns and row filter are checked; data files may carry # comment lines") {
   const std::string dir = EL_OUT_DIR;
   std::remove((dir + "/t.csv").c_str());
-  std::string mk = "mkdir -p '" + dir + "'";
-  REQUIRE(std::system(mk.c_str()) == 0);
+  REQUIRE(makeDirs(dir));
   writeFile(dir + "/t.csv",
             "# a comment line before the header\n"
             "motor,pulse_us,rate\n"
@@ -101,6 +101,7 @@ TEST_CASE("tables: columns and row filter are checked; data files may carry # co
 
 TEST_CASE("include: later lines override the included file; paths are relative to each file") {
   const std::string dir = EL_OUT_DIR;
+  REQUIRE(makeDirs(dir));
   writeFile(dir + "/base.robot", "name base\nwheel.separation_cm 8\nservo.both.lag_ms 30\n");
   writeFile(dir + "/child.robot", "include base.robot\nname child\nwheel.separation_cm 11\n");
   const RobotConfig c = loadRobotFile(dir + "/child.robot");

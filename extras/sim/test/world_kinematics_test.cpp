@@ -127,3 +127,37 @@ TEST_CASE("a wall blocks the body; backing away is allowed") {
   w.advanceTo(11000000);
   CHECK(w.pose().xCm < x - 2.0);
 }
+
+TEST_CASE("caster swivel: reversing the direction kicks the heading by the configured angle") {
+  RobotConfig c = idealRobot();
+  c.casterFlipDeg = 8;
+  World w(c, 11);
+  w.servoWrite(Side::Left, 1400);
+  w.servoWrite(Side::Right, 1600);
+  w.advanceTo(1000000);
+  CHECK(std::fabs(w.pose().headingRad) < 1e-12);  // no reversal yet
+  w.servoWrite(Side::Left, 1600);
+  w.servoWrite(Side::Right, 1400);
+  w.advanceTo(2000000);
+  CHECK(std::fabs(radToDeg(w.pose().headingRad)) == doctest::Approx(8.0).epsilon(1e-6));
+}
+
+TEST_CASE("slip: a random, zero-mean wheel speed error of the configured size") {
+  RobotConfig c = idealRobot();
+  c.surface.slip = 0.02;
+  c.surface.slipTimeS = 0.2;
+  World w(c, 5);
+  w.servoWrite(Side::Left, 1400);
+  w.servoWrite(Side::Right, 1600);
+  double s = 0, ss = 0;
+  int n = 0;
+  for (uint64_t t = 100000; t <= 200000000; t += 100000, ++n) {
+    w.advanceTo(t);
+    const double e = w.wheelGroundSpeedCmS(Side::Left) / 3.0 - 1.0;
+    s += e;
+    ss += e * e;
+  }
+  const double mean = s / n, sd = std::sqrt(ss / n - mean * mean);
+  CHECK(std::fabs(mean) < 0.003);
+  CHECK(sd == doctest::Approx(0.02).epsilon(0.15));
+}
