@@ -8,6 +8,10 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include <string.h>
+#if defined(__AVR__)
+#include <avr/pgmspace.h>
+#endif
 
 #include "../core/flash_string.h"
 #include "../core/numeric.h"
@@ -102,32 +106,13 @@ static_assert(sizeof(CalibrationRecord) == kCalibrationRecordSize,
 
 namespace detail {
 
-inline bool finiteIn(float v, float lo, float hi) { return isFiniteF(v) && v >= lo && v <= hi; }
+/// v in [lo, hi] (finite bounds): false for NaN, which fails every comparison, and for +-inf.
+inline bool finiteIn(float v, float lo, float hi) { return v >= lo && v <= hi; }
 
 inline bool pulseOk(uint16_t p) { return p >= 500 && p <= 2500; }
 
 /// -1, 0, +1 for the side of pulse p relative to stop.
 inline int8_t pulseSide(uint16_t p, uint16_t stop) { return p > stop ? 1 : (p < stop ? -1 : 0); }
-
-inline ServoSideCalib makeSide(uint16_t stopUs, uint16_t deadUs, float deadRate, uint16_t topUs,
-                               float topRate) {
-  ServoSideCalib s;
-  s.deadZoneRateRadS = deadRate;
-  s.topRateRadS = topRate;
-  s.stopPulseUs = stopUs;
-  s.deadZonePulseUs = deadUs;
-  s.topPulseUs = topUs;
-  s.yawSign = static_cast<int8_t>(signOf(topRate));
-  s.reserved = 0;
-  return s;
-}
-
-inline SpeedPoint makePoint(float commandRadS, float speedCmS) {
-  SpeedPoint p;
-  p.commandRadS = commandRadS;
-  p.speedCmS = speedCmS;
-  return p;
-}
 
 inline bool sideOk(const ServoSideCalib& s) {
   if (!pulseOk(s.stopPulseUs) || !pulseOk(s.deadZonePulseUs) || !pulseOk(s.topPulseUs)) return false;
@@ -150,44 +135,47 @@ inline bool sideOk(const ServoSideCalib& s) {
 }  // namespace detail
 
 inline CalibrationRecord CalibrationRecord::defaults() {
+  // One constant in flash on AVR, copied out (field by field assignments cost ~700 B of code there;
+  // a plain const table would be copied into RAM for the whole run).
+  static const CalibrationRecord kDefaults
+#if defined(__AVR__)
+      PROGMEM
+#endif
+      = {
+          0.0f,  // gyroBiasDps
+          1.0f,  // gyroScale
+          // Thesis sweep (motor_sweep_same_wheels): dead band 1435–1507 µs, centre ≈ 1471 µs,
+          // ±1.15 rad/s at 1300 / 1650 µs, the same for both servos; short pulses turn the robot
+          // clockwise with either wheel (thesis yaw is clockwise-positive, here CCW), so short
+          // pulses roll the left wheel forward and the right wheel backward.
+          // {deadZoneRateRadS, topRateRadS, stopPulseUs, deadZonePulseUs, topPulseUs, yawSign, reserved}
+          {{{-0.05f, -1.15f, 1471, 1435, 1300, -1, 0}, {0.05f, 1.15f, 1471, 1507, 1650, 1, 0}},    // left fwd, back
+           {{0.05f, 1.15f, 1471, 1507, 1650, 1, 0}, {-0.05f, -1.15f, 1471, 1435, 1300, -1, 0}}},  // right fwd, back
+          // Thesis auto-tune log (pid_autotune_trace_1): Ku = 12.3, Tu = 0.31 s, Tyreus–Luyben:
+          // Kp = Ku/2.2, Ki = Kp/(2.2 Tu), Kd = Kp·Tu/6.3.
+          12.3f / 2.2f,                   // pidKp
+          12.3f / 2.2f / (2.2f * 0.31f),  // pidKi
+          12.3f / 2.2f * 0.31f / 6.3f,    // pidKd
+          12.3f,                          // pidKu
+          0.31f,                          // pidTuS
+          // Thesis lab-table speed log (linear_speed_1), forward and backward: {command, speed}.
+          {{{0.1f, 0.87f}, {0.4f, 3.66f}, {0.7f, 6.17f}, {1.0f, 9.28f}},
+           {{0.1f, 1.26f}, {0.4f, 4.11f}, {0.7f, 6.52f}, {1.0f, 9.06f}}},
+          21.6f,  // irKVoltCm
+          0.16f,  // irCVolt
+          0.0f,   // calibrationDurationS
+          kCalibrationLibraryVersion,
+          {kSpeedPointsMax, kSpeedPointsMax},  // speedPointCount
+          uint8_t(TuningRule::TyreusLuybenPid),
+          0,       // stepsDone: none of it was measured on this robot
+          {0, 0},  // reserved
+      };
   CalibrationRecord r;
-  r.gyroBiasDps = 0.0f;
-  r.gyroScale = 1.0f;
-  // Thesis sweep (motor_sweep_same_wheels): dead band 1435–1507 µs, centre ≈ 1471 µs, ±1.15 rad/s at
-  // 1300 / 1650 µs, the same for both servos; short pulses turn the robot clockwise with either
-  // wheel (thesis yaw is clockwise-positive, here CCW), so short pulses roll the left wheel forward
-  // and the right wheel backward.
-  r.servo[kLeftMotor][kForward] = detail::makeSide(1471, 1435, -0.05f, 1300, -1.15f);
-  r.servo[kLeftMotor][kBackward] = detail::makeSide(1471, 1507, 0.05f, 1650, 1.15f);
-  r.servo[kRightMotor][kForward] = detail::makeSide(1471, 1507, 0.05f, 1650, 1.15f);
-  r.servo[kRightMotor][kBackward] = detail::makeSide(1471, 1435, -0.05f, 1300, -1.15f);
-  // Thesis auto-tune log (pid_autotune_trace_1): Ku = 12.3, Tu = 0.31 s, Tyreus–Luyben:
-  // Kp = Ku/2.2, Ki = Kp/(2.2 Tu), Kd = Kp·Tu/6.3.
-  r.pidKu = 12.3f;
-  r.pidTuS = 0.31f;
-  r.pidKp = r.pidKu / 2.2f;
-  r.pidKi = r.pidKp / (2.2f * r.pidTuS);
-  r.pidKd = r.pidKp * r.pidTuS / 6.3f;
-  r.pidRule = uint8_t(TuningRule::TyreusLuybenPid);
-  // Thesis lab-table speed log (linear_speed_1), forward and backward. (Plain assignments, not
-  // a const table: avr-gcc would copy such a table into RAM for the whole run.)
-  r.speed[kForward][0] = detail::makePoint(0.1f, 0.87f);
-  r.speed[kForward][1] = detail::makePoint(0.4f, 3.66f);
-  r.speed[kForward][2] = detail::makePoint(0.7f, 6.17f);
-  r.speed[kForward][3] = detail::makePoint(1.0f, 9.28f);
-  r.speed[kBackward][0] = detail::makePoint(0.1f, 1.26f);
-  r.speed[kBackward][1] = detail::makePoint(0.4f, 4.11f);
-  r.speed[kBackward][2] = detail::makePoint(0.7f, 6.52f);
-  r.speed[kBackward][3] = detail::makePoint(1.0f, 9.06f);
-  r.speedPointCount[kForward] = kSpeedPointsMax;
-  r.speedPointCount[kBackward] = kSpeedPointsMax;
-  r.irKVoltCm = 21.6f;
-  r.irCVolt = 0.16f;
-  r.calibrationDurationS = 0.0f;
-  r.libraryVersion = kCalibrationLibraryVersion;
-  r.stepsDone = 0;
-  r.reserved[0] = 0;
-  r.reserved[1] = 0;
+#if defined(__AVR__)
+  memcpy_P(&r, &kDefaults, sizeof r);
+#else
+  r = kDefaults;
+#endif
   return r;
 }
 

@@ -3,6 +3,8 @@
 #define ENCODERLESS_CORE_NUMERIC_H
 
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
 
 namespace encoderless {
 
@@ -33,8 +35,17 @@ constexpr int signOf(T v) {
   return (T(0) < v) - (v < T(0));
 }
 
-/// False for NaN and +-inf (works on AVR's float, where isfinite is a macro).
-inline bool isFiniteF(float v) { return !isnan(v) && !isinf(v); }
+/// False for NaN and +-inf. A test of the exponent bits (all ones only for NaN and inf): on AVR
+/// isnan() and isinf() are two library calls. Not inlined there: one call is smaller than the test.
+#if defined(__AVR__)
+__attribute__((noinline))
+#endif
+inline bool isFiniteF(float v) {
+  static_assert(sizeof(float) == 4, "isFiniteF assumes IEEE single precision");
+  uint32_t bits;
+  memcpy(&bits, &v, sizeof bits);
+  return (bits & 0x7F800000UL) != 0x7F800000UL;
+}
 
 /// Linear interpolation from a (t = 0) to b (t = 1).
 constexpr float lerp(float a, float b, float t) { return a + (b - a) * t; }
