@@ -19,14 +19,17 @@
 #include <doctest/doctest.h>
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 #include <string>
 #include <vector>
 
 #include "encoderless/calib/calibration_record.h"
+#include "encoderless/calib/calibration_store.h"
 #include "encoderless/control/relay_autotuner.h"
 #include "encoderless/motor/sweep_fit.h"
 #include "encoderless/robot.h"
+#include "fakes/fake_eeprom.h"
 #include "recorder.h"
 #include "svg_plot.h"
 #include "world.h"
@@ -35,7 +38,9 @@ using namespace encoderless;
 
 namespace {
 
-const uint32_t kTickUs = 5000;  // the control loop: 200 Hz, the gyro's sample rate
+const uint32_t kTickUs = 5000;  // the loop: 200 Hz, the gyro's sample rate
+// A sketch's loop() runs much faster than the gyro (the native runtime's GNBot: ~0.5 ms per loop).
+const uint32_t kFastTickUs = 500;
 const uint32_t kSeeds[] = {1, 2, 3};
 
 // The ServoOutput seam onto one servo of the world. powered = false: the servo gets no pulses
@@ -183,6 +188,7 @@ struct Rig {
   sim::TruthRecorder truth;
   CalibrationRecord calib;
   double path0 = 0;
+  uint32_t tickUs = kTickUs;
 
   explicit Rig(const sim::RobotConfig& cfg, uint32_t seed)
       : world(cfg, seed),
@@ -193,7 +199,7 @@ struct Rig {
 
   uint32_t now() const { return uint32_t(world.nowUs()); }
   Status tick() {
-    world.advanceBy(kTickUs);
+    world.advanceBy(tickUs);
     return robot.update(now());
   }
   void idle(double s) {
@@ -243,8 +249,8 @@ struct Rig {
   // Run the queued motion to its end (bounded), then let the wheels spin down.
   Status run(double maxS) {
     Status s = Status::Busy;
-    for (int i = 0; i < int(maxS * 1e6 / kTickUs) && s == Status::Busy; ++i) s = tick();
-    for (int i = 0; i < 100; ++i) tick();
+    for (int i = 0; i < int(maxS * 1e6 / tickUs) && s == Status::Busy; ++i) s = tick();
+    for (int i = 0; i < int(0.5e6 / tickUs); ++i) tick();
     return s;
   }
   double path() const { return world.pathLengthCm() - path0; }
@@ -332,6 +338,24 @@ TEST_CASE("ideal calibration of the virtual GNBot is plausible") {
   CHECK(c.isPlausible());
 }
 
+TEST_CASE("ideal calibration as an EEPROM image for the example sketches") {
+  // For the native runtime: extras/sim/arduino/run_sketch examples/DriveSquare --eeprom <copy of it>
+  Rig r(defaultRobot(), 1);
+  r.start();
+  fakes::FakeEeprom eeprom(4096);  // the virtual robot board's EEPROM size
+  CalibrationStore<fakes::FakeEeprom> store(eeprom);
+  REQUIRE(store.save(r.calib) == Status::Ok);
+  CalibrationRecord back;
+  REQUIRE(store.load(back) == Status::Ok);
+  CHECK(memcmp(&back, &r.calib, sizeof back) == 0);
+  const std::string path = outDir() + "/motion_gnbot_ideal.eeprom";
+  FILE* f = fopen(path.c_str(), "wb");
+  REQUIRE(f != nullptr);
+  CHECK(fwrite(eeprom.data(), 1, eeprom.size(), f) == eeprom.size());
+  fclose(f);
+  printf("ideal calibration EEPROM image: %s\n", path.c_str());
+}
+
 TEST_CASE("30 cm square closes within 1.5 cm") {
   std::vector<Rig*> rigs;
   for (uint32_t seed : kSeeds) {
@@ -365,22 +389,27 @@ TEST_CASE("30 cm circle's diameter within 2 %") {
     ix.push_back(15 * sin(i * M_PI / 180));
     iy.push_back(15 - 15 * cos(i * M_PI / 180));
   }
-  for (uint32_t seed : kSeeds) {
+  for (int run = 0; run < 4; ++run) {
+    // three seeds, then seed 1 again with a loop ten times faster than the gyro's samples
+    const uint32_t seed = kSeeds[run % 3];
     Rig* r = new Rig(defaultRobot(), seed);
-    rigs.push_back(r);
+    if (run < 3) rigs.push_back(r);
     r->start();
+    if (run == 3) r->tickUs = kFastTickUs;
     REQUIRE(r->robot.motion.circle(30.0f, 5.0f) == Status::Ok);
     CHECK(r->run(120) == Status::Ok);
     double cx, cy, radius;
     fitCircle(xs(r->truth), ys(r->truth), cx, cy, radius);
     const double errPct = (2 * radius - 30.0) / 30.0 * 100.0;
     const sim::Pose& p = r->world.pose();
-    printf("circle 30 cm, seed %u: fitted diameter %.2f cm (%+.2f %%), centre (%+.2f, %+.2f), closure %.2f cm, "
+    printf("circle 30 cm, seed %u, loop %.1f ms: fitted diameter %.2f cm (%+.2f %%), centre (%+.2f, %+.2f), closure %.2f cm, "
            "heading %+.2f deg off 360, path %.1f cm (pi D = %.1f)\n",
-           seed, 2 * radius, errPct, cx, cy, hypot(p.xCm, p.yCm), r->headingDeg() - 360.0, r->path(),
+           seed, r->tickUs * 1e-3, 2 * radius, errPct, cx, cy, hypot(p.xCm, p.yCm), r->headingDeg() - 360.0, r->path(),
            M_PI * 30);
     CAPTURE(seed);
+    CAPTURE(r->tickUs);
     CHECK(fabs(errPct) < 2.0);
+    if (run == 3) delete r;
   }
   writePlot("motion_circle", "30 cm circle, ideal calibration (virtual GNBot)", rigs, ix, iy);
   for (Rig* r : rigs) delete r;

@@ -19,9 +19,10 @@ struct ToyRobot {
   bool wheelsBlocked = false;
   float cmdSpeed = 0, cmdYaw = 0, speed = 0, yawRate = 0;
   double x = 0, y = 0, yawDeg = 0, pathCm = 0;
-  int stops = 0;
+  int stops = 0, drives = 0;
 
   MixResult drive(float forwardRadS, float yawRateDps) {
+    ++drives;
     MixResult m = {0, 0, forwardRadS, yawRateDps, 1.0f, false, false, true};
     if (yawRateDps > maxYawDps) m.yawRateDps = maxYawDps, m.yawSaturated = true;
     if (yawRateDps < -maxYawDps) m.yawRateDps = -maxYawDps, m.yawSaturated = true;
@@ -228,6 +229,27 @@ TEST_CASE("drive runs until stop, and the queue refuses overflow") {
   for (uint8_t i = 0; i < MotionPlanner<ToyRobot>::kQueueSize; ++i) CHECK(r.planner.turn(1.0f) == Status::Ok);
   CHECK(r.planner.turn(1.0f) == Status::QueueFull);
   CHECK(r.planner.straight(NAN) == Status::InvalidArgument);
+}
+
+TEST_CASE("a loop faster than the control period gets commands at that period, distance still exact") {
+  Rig r;
+  REQUIRE(r.planner.config().controlPeriodS == doctest::Approx(0.01f));
+  REQUIRE(r.planner.straight(20.0f, 5.0f) == Status::Ok);
+  const int drives0 = r.robot.drives;
+  double t = 0;
+  Status s = Status::Busy;
+  while (s == Status::Busy && t < 30) {  // 0.5 ms loop
+    r.robot.step(0.0005);
+    r.now += 500;
+    t += 0.0005;
+    s = r.planner.update(r.now, float(r.robot.yawDeg));
+  }
+  CHECK(s == Status::Ok);
+  const double perS = (r.robot.drives - drives0) / t;
+  CHECK(perS > 90.0);
+  CHECK(perS < 101.0);
+  for (int i = 0; i < 2000; ++i) r.robot.step(0.0005);
+  CHECK(r.robot.x == doctest::Approx(20.0).epsilon(0.02));
 }
 
 TEST_CASE("time wraps harmlessly mid-motion") {

@@ -37,6 +37,11 @@ struct PlannerConfig {
   float timeoutFactor = 2.0f;       ///< timeout = factor * expected time + margin
   float timeoutMarginS = 3.0f;
   float rateFilterS = 0.05f;        ///< time constant of the measured yaw-rate low-pass, s
+  /// Commands are recomputed at most this often, s (0: at every update). A loop much faster than
+  /// the gyro's samples would see the heading as a staircase: the PID's derivative turns each step
+  /// into a spike, the servos latch whichever command is current at their 50 Hz frame, and arcs
+  /// come out up to 8 % too large. Between control steps update() returns at once.
+  float controlPeriodS = 0.01f;
 };
 
 /// The planner drives `Motors`, any type with
@@ -112,13 +117,14 @@ class MotionPlanner {
     halt();
   }
 
-  /// Advance the motion: call as often as possible (>= 50 Hz) with the current time and the
+  /// Advance the motion: call as often as possible (at least every controlPeriodS) with the time and the
   /// continuous yaw (deg). Returns Busy while moving, Ok when idle, and Timeout or Stalled when a
   /// segment failed (the queue is then emptied, motors stopped, and the status kept until the next
   /// command). Never blocks.
   Status update(uint32_t nowUs, float yawDeg) {
     if (!st_.begun) begin(nowUs, yawDeg);
     const float dtS = elapsedS(nowUs, st_.lastUs);
+    if (dtS < cfg_.controlPeriodS) return st_.running || !queue_.empty() ? Status::Busy : st_.status;
     st_.lastUs = nowUs;
     if (dtS > 0.0f) {
       const float raw = angleDiffDeg(yawDeg, st_.lastYaw) / dtS;
