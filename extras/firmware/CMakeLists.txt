@@ -43,3 +43,9 @@ if(EL_HAVE_ROBOT)
   target_link_libraries(el-firmware-harness PRIVATE encoderless_sim)
   target_compile_definitions(el-firmware-harness PRIVATE EL_HAVE_ROBOT_BOARD=1)
 endif()
+
+# Prints the calibration record in an EEPROM image (for comparing runs).
+add_executable(el-calib-dump harness/calib_dump.cpp)
+set_target_properties(el-calib-dump PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
+target_include_directories(el-calib-dump PRIVATE "${EL_ROOT}/src" "${EL_ROOT}/test")
+target_compile_options(el-calib-dump PRIVATE ${EL_WARNINGS})

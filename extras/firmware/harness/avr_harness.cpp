@@ -5,6 +5,7 @@
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -487,6 +488,7 @@ void AvrHarness::saveEeprom() {
 RunResult AvrHarness::run() {
   const uint64_t endCycle = uint64_t(opt_.seconds * avr_->frequency);
   auto t0 = std::chrono::steady_clock::now();
+  const clock_t c0 = clock();
   gSimavrErrors = 0;
   for (;;) {
     if (opt_.pcProfile) {
@@ -516,6 +518,7 @@ RunResult AvrHarness::run() {
     }
   }
   auto t1 = std::chrono::steady_clock::now();
+  res_.cpuS = double(clock() - c0) / CLOCKS_PER_SEC;
   if (opt_.pcProfile) buildPcProfile();
   if (!line_.empty() && opt_.echoUart) {
     fprintf(stdout, "%s%s\n", opt_.uartPrefix.c_str(), line_.c_str());

@@ -65,7 +65,7 @@ struct ProfileStats {
 struct RunResult {
   enum class End { TimeLimit, Marker, Crashed, Done } end = End::TimeLimit;
   uint64_t cycles = 0;
-  double simulatedS = 0, wallS = 0;
+  double simulatedS = 0, wallS = 0, cpuS = 0;
   uint32_t adcConversions = 0;
   uint32_t twiStarts = 0, twiNacks = 0, twiWrites = 0, twiReads = 0, twiStops = 0;
   uint64_t twiBusyCycles = 0;
@@ -84,6 +84,8 @@ struct RunResult {
   std::vector<std::pair<std::string, uint64_t>> pcProfile;  // function (demangled), cycles; largest first
   uint64_t pcProfileCycles = 0;     // cycles the PC profile covers
   double simulatedMHz() const { return wallS > 0 ? cycles / wallS / 1e6 : 0; }
+  /// Per second of this process's CPU time (steadier than wall time on a shared machine).
+  double simulatedMHzCpu() const { return cpuS > 0 ? cycles / cpuS / 1e6 : 0; }
   const char* endName() const;
 };
 

@@ -1,5 +1,6 @@
 // el-firmware-harness: command line of the firmware-in-the-loop harness. extras/firmware/run builds
 // the sketch and calls this; see extras/firmware/README.md for the options.
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -42,6 +43,10 @@ void usage() {
       "  --robot FILE [--seed N] the virtual robot (default: extras/sim/robots/gnbot.robot); its\n"
       "                          servo and button pins are the defaults of --servo-pins/--input-pins\n"
       "     --button-held S      the robot's button is held down for the first S seconds\n"
+      "     --button             ...held down all the time\n"
+      "     --wall-cm D          a wall across the robot's path, D cm in front of the IR sensor\n"
+      "     --arena-cm W         a W x W cm arena of walls centred on the start position\n"
+      "                          (both as in extras/sim/arduino/run_sketch)\n"
       "     --wall X1,Y1,X2,Y2   a wall segment, cm (repeatable); --arena XMIN,YMIN,XMAX,YMAX\n"
       "     --truth-csv FILE     ground-truth pose every 10 ms\n"
       "  --test-board            a simple board instead: register device at 0x68, scripted ADC\n"
@@ -108,6 +113,7 @@ int main(int argc, char** argv) {
   std::vector<std::vector<double>> walls, arenas;
   std::string truthCsv;
   int pcTop = 0;
+  double wallCm = -1, arenaCm = -1;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -129,6 +135,9 @@ int main(int argc, char** argv) {
     else if (a == "--servo-pins") opt.servoPins = parsePins(next()), servoPinsGiven = true;
     else if (a == "--input-pins") opt.inputPins = parsePins(next()), inputPinsGiven = true;
     else if (a == "--button-held") buttonHeldS = atof(next().c_str());
+    else if (a == "--button") buttonHeldS = 1e12;
+    else if (a == "--wall-cm") wallCm = atof(next().c_str());
+    else if (a == "--arena-cm") arenaCm = atof(next().c_str());
     else if (a == "--wall") walls.push_back(parseNumbers(next()));
     else if (a == "--arena") arenas.push_back(parseNumbers(next()));
     else if (a == "--truth-csv") truthCsv = next();
@@ -187,6 +196,20 @@ int main(int argc, char** argv) {
     const sim::RobotPins& pins = robot->world->robot().pins;
     if (!servoPinsGiven) opt.servoPins = {pins.leftServo, pins.rightServo};
     if (!inputPinsGiven) opt.inputPins = {pins.button};
+    {
+      // The same scenes as the native runner (extras/sim/arduino/run_robot_main.cpp).
+      sim::World& world = *robot->world;
+      const sim::RobotConfig& cfg = world.robot();
+      const sim::Pose p = world.pose();
+      const double c = cos(p.headingRad), sn = sin(p.headingRad);
+      if (wallCm > 0) {
+        const double sx = p.xCm + c * cfg.ir.mountXCm - sn * cfg.ir.mountYCm;
+        const double sy = p.yCm + sn * cfg.ir.mountXCm + c * cfg.ir.mountYCm;
+        const double wx = sx + c * wallCm, wy = sy + sn * wallCm;
+        world.addWall({wx - sn * 200, wy + c * 200}, {wx + sn * 200, wy - c * 200});
+      }
+      if (arenaCm > 0) world.addArena(p.xCm - arenaCm / 2, p.yCm - arenaCm / 2, p.xCm + arenaCm / 2, p.yCm + arenaCm / 2);
+    }
     for (const auto& w : walls) robot->world->addWall({w[0], w[1]}, {w[2], w[3]});
     for (const auto& a : arenas) robot->world->addArena(a[0], a[1], a[2], a[3]);
     if (!truthCsv.empty()) robot->world->record(&robot->truth, 10000);
@@ -200,7 +223,7 @@ int main(int argc, char** argv) {
     }
     boardRef = robot->board.get();
 #else
-    (void)seed, (void)buttonHeldS, (void)servoPinsGiven, (void)inputPinsGiven;
+    (void)seed, (void)buttonHeldS, (void)servoPinsGiven, (void)inputPinsGiven, (void)wallCm, (void)arenaCm;
     fprintf(stderr, "harness: built without the virtual robot (extras/sim); use --test-board\n");
     return 1;
 #endif
@@ -210,8 +233,9 @@ int main(int argc, char** argv) {
   if (!h.load()) return 1;
   firmware::RunResult r = h.run();
 
-  fprintf(stderr, "harness: %s, %.3f s simulated in %.2f s wall (%.1f simulated MHz), end: %s\n",
-          firmware::boardName(opt.board), r.simulatedS, r.wallS, r.simulatedMHz(), r.endName());
+  fprintf(stderr, "harness: %s, %.3f s simulated in %.2f s wall, %.2f s CPU (%.1f simulated MHz, %.1f per CPU s), end: %s\n",
+          firmware::boardName(opt.board), r.simulatedS, r.wallS, r.cpuS, r.simulatedMHz(), r.simulatedMHzCpu(),
+          r.endName());
   fprintf(stderr, "harness: adc %u conversions; twi %u starts (%u nack), %u writes, %u reads, %u stops\n",
           r.adcConversions, r.twiStarts, r.twiNacks, r.twiWrites, r.twiReads, r.twiStops);
   for (const auto& p : r.pulses) {
@@ -258,6 +282,8 @@ int main(int argc, char** argv) {
       << "simulated_s=" << r.simulatedS << "\n"
       << "wall_s=" << r.wallS << "\n"
       << "simulated_mhz=" << r.simulatedMHz() << "\n"
+      << "cpu_s=" << r.cpuS << "\n"
+      << "simulated_mhz_cpu=" << r.simulatedMHzCpu() << "\n"
       << "uart_lines=" << r.uartLines << "\n"
       << "adc_conversions=" << r.adcConversions << "\n"
       << "twi_starts=" << r.twiStarts << "\n"
