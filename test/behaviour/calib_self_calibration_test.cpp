@@ -104,8 +104,8 @@ TEST_CASE("default self-calibration on the virtual GNBot: all steps, within 45 s
   }
   // the speed model: forward and backward points close to the robot's true linear speed
   for (uint8_t d = 0; d < 2; ++d) {
-    REQUIRE(rig.rec.speedPointCount[d] == 2);
-    for (uint8_t i = 0; i < 2; ++i)
+    REQUIRE(rig.rec.speedPointCount[d] == 3);
+    for (uint8_t i = 0; i < 3; ++i)
       printf("%s: %.2f rad/s -> %.2f cm/s\n", d ? "backward" : "forward", rig.rec.speed[d][i].commandRadS,
              rig.rec.speed[d][i].speedCmS);
   }
@@ -127,7 +127,9 @@ TEST_CASE("default self-calibration on the virtual GNBot: all steps, within 45 s
     CHECK(m == Status::Ok);
     const double moved = hypot(rig.world.pose().xCm - p0.xCm, rig.world.pose().yCm - p0.yCm);
     printf("straight -50 cm at %.0f cm/s: moved %.2f cm\n", v, moved);
-    CHECK(moved == doctest::Approx(50.0).epsilon(0.03));
+    // Each speed point comes from one IR run; one run's slope scatters by up to ~6 % at 10 cm/s
+    // (test/behaviour/sense_approach_test.cpp, 200 seeds), so that is the honest bound here.
+    CHECK(moved == doctest::Approx(50.0).epsilon(0.06));
     REQUIRE(rig.robot.motion.straight(50.0f, v) == Status::Ok);
     m = Status::Busy;
     for (int i = 0; i < 20000 && m == Status::Busy; ++i) {

@@ -86,14 +86,14 @@ struct SelfCalibrationConfig {
   float wallMinCm = 10.0f, wallMaxCm = 60.0f;  // past ~60 cm a wall and no wall read alike
   float wallTimeoutS = 1.5f;
   // A
-  float gyroWindowS = 4.0f;      ///< averaging window at rest, s
+  float gyroWindowS = 3.0f;      ///< averaging window at rest, s
   float gyroTimeoutS = 30.0f;
   float thesisSettleDegPerMin = 0.5f;
   float thesisSettleTimeoutS = 60.0f;
   // B/C, default: a staircase out of the dead band, least squares over the linear part
   uint16_t startPulseUs = 1490;   ///< a pulse inside the dead band of a typical servo, us
-  uint8_t stepUs = 8;             ///< pulse step, us
-  uint16_t stepMs = 70;           ///< each step is held this long ...
+  uint8_t stepUs = 10;            ///< pulse step, us
+  uint16_t stepMs = 60;           ///< each step is held this long ...
   uint16_t measureMs = 30;        ///< ... and the rate is the mean over its last measureMs
   float motionRadS = 0.06f;       ///< |rate| above this = the wheel moves (dead-zone edge)
   float topRadS = 1.1f;           ///< stop the staircase once |rate| reaches this (top of the map)
@@ -117,9 +117,11 @@ struct SelfCalibrationConfig {
   float scaleMarginDeg = 60.0f;   ///< the turn starts this far before the wall's normal
   float scaleBandCm = 4.0f;       ///< the wall is "seen" closer than the facing distance + this
   // E, default
-  float slowRadS = 0.3f;          ///< the two per-wheel commands, rad/s (clamped to the motors' limit)
-  float fastRadS = 1.0f;
-  float nearCm = 14.0f, farCm = 40.0f;  ///< the stretch the IR regression uses
+  /// Per-wheel commands measured, rad/s, ascending (clamped to the motors' limit), each once
+  /// toward the wall and once away: the speed model interpolates between them.
+  float speedsRadS[3] = {0.35f, 0.65f, 1.0f};
+  uint8_t speedCount = 3;         ///< 2..3
+  float nearCm = 15.0f, farCm = 36.0f;  ///< the stretch the IR regression uses
   float runTimeoutS = 20.0f;
   // E, thesis
   uint8_t thesisRuns = 4;
@@ -710,7 +712,7 @@ class SelfCalibration {
       if (near != below_ && pass_ < 2) {
         if (near) {
           downDeg_ = y;
-        } else if (y - downDeg_ > 5.0f) {  // a real dip, not a glint
+        } else if (y - downDeg_ > 15.0f) {  // a real dip (tens of degrees wide), not a glint
           mid_[pass_++] = 0.5f * (downDeg_ + y);
         }
         below_ = near;
@@ -719,7 +721,8 @@ class SelfCalibration {
     if (pass_ < 2 && target_ - (wallHeading_ - cfg_.scaleMarginDeg) < span) return;
     robot_.motors.stop();
     const float measured = mid_[1] - mid_[0];
-    if (pass_ == 2 && measured > 300.0f && measured < 420.0f) {
+    // A MEMS gyro's scale is within +-3 %: anything further off is a bad sighting, not the gyro.
+    if (pass_ == 2 && absOf(measured - 360.0f) < 12.0f) {
       const float k = 360.0f / measured;
       rec_->gyroScale *= k;
       robot_.imu.setScaleCorrection(rec_->gyroScale);
@@ -746,13 +749,16 @@ class SelfCalibration {
     startRun();
   }
 
-  bool runToward() const { return cfg_.thesisSpeed ? (run_ & 1) : (run_ == 1 || run_ == 3); }
+  bool runToward() const { return (run_ & 1) != 0; }
   float runCommand() const {
     if (cfg_.thesisSpeed) return (run_ & 1) ? maxFwdRadS_ / 3.0f : maxFwdRadS_;
-    const float c = (run_ == 1 || run_ == 2) ? cfg_.fastRadS : cfg_.slowRadS;
+    // away runs take the speeds in order, toward runs start with the fastest (so a robot that
+    // starts near the wall backs off slowly first and never drives into it fast twice running)
+    const uint8_t n = cfg_.speedCount, k = uint8_t(run_ / 2);
+    const float c = cfg_.speedsRadS[runToward() ? (k + n - 1) % n : k];
     return minOf(c, 0.9f * maxFwdRadS_);
   }
-  uint8_t runCount() const { return cfg_.thesisSpeed ? uint8_t(2 * cfg_.thesisRuns) : 4; }
+  uint8_t runCount() const { return uint8_t(2 * (cfg_.thesisSpeed ? cfg_.thesisRuns : cfg_.speedCount)); }
 
   void startRun() {
     pid_.reset();

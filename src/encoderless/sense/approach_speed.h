@@ -201,7 +201,23 @@ class ApproachSpeed {
       outlier = outlier || res > residualLimitCm(fitted);
       sxx += (x - meanX) * (x - meanX);
     }
-    rate_ = line.slope();
+    // The slope itself from a weighted fit: a bin's noise grows as d^2 (see setResidualLimit), so
+    // weights 1 / limit(d)^2 let the near, precise part of a run count for what it is worth
+    // (single-run scatter about a third lower in the virtual robot than the plain fit).
+    float sw = 0.0f, swx = 0.0f, swy = 0.0f, swxx = 0.0f, swxy = 0.0f;
+    for (uint8_t i = firstValid; i < n; ++i) {
+      if (!isFiniteF(bins_[i].cm)) continue;
+      const float x = elapsedS(bins_[i].tUs, bins_[firstValid].tUs) - meanX;
+      const float l = residualLimitCm(bins_[i].cm);
+      const float w = 1.0f / (l * l);
+      sw += w;
+      swx += w * x;
+      swy += w * bins_[i].cm;
+      swxx += w * x * x;
+      swxy += w * x * bins_[i].cm;
+    }
+    const float den = sw * swxx - swx * swx;
+    rate_ = den > 0.0f ? (sw * swxy - swx * swy) / den : line.slope();
     rms_ = line.residualRms();
     worst_ = worst;
     const float dof = float(validInWindow_ - 2);
