@@ -27,15 +27,14 @@ class SpeedModel {
       return Status::InvalidArgument;
     const uint8_t d = backward ? 1 : 0;
     if (count_[d] >= kMaxPoints) return Status::QueueFull;
-    uint8_t i = count_[d];
-    while (i > 0 && cmd_[d][i - 1] > commandRadS) {
-      cmd_[d][i] = cmd_[d][i - 1];
-      spd_[d][i] = spd_[d][i - 1];
-      --i;
+    float* p = pt_[d][count_[d]++];  // insertion sort from the end
+    while (p != pt_[d][0] && p[-2] > commandRadS) {
+      p[0] = p[-2];
+      p[1] = p[-1];
+      p -= 2;
     }
-    cmd_[d][i] = commandRadS;
-    spd_[d][i] = speedCmS;
-    ++count_[d];
+    p[0] = commandRadS;
+    p[1] = speedCmS;
     return Status::Ok;
   }
 
@@ -60,8 +59,8 @@ class SpeedModel {
   float commandRadS(float speedCmS) const { return lookup(speedCmS, true); }
 
   /// Point i (0..pointCount-1) of a direction, for reports and storage.
-  float pointCommandRadS(bool backward, uint8_t i) const { return cmd_[backward ? 1 : 0][i]; }
-  float pointSpeedCmS(bool backward, uint8_t i) const { return spd_[backward ? 1 : 0][i]; }
+  float pointCommandRadS(bool backward, uint8_t i) const { return pt_[backward ? 1 : 0][i][0]; }
+  float pointSpeedCmS(bool backward, uint8_t i) const { return pt_[backward ? 1 : 0][i][1]; }
 
  private:
   // y(x) on the polyline (0,0), (x0,y0), ... of the direction of x's sign, x's points ascending,
@@ -69,23 +68,22 @@ class SpeedModel {
   float lookup(float x, bool inverse) const {
     if (!valid() || !isFiniteF(x)) return 0.0f;
     const uint8_t d = x < 0.0f ? 1 : 0;
-    const float* xs = inverse ? spd_[d] : cmd_[d];
-    const float* ys = inverse ? cmd_[d] : spd_[d];
+    const uint8_t k = inverse ? 1 : 0;  // column of x in a point (command, speed)
     const float ax = absOf(x);
+    const float* p = pt_[d][0];
+    const float* end = pt_[d][count_[d] - 1];
     float x0 = 0.0f, y0 = 0.0f;
-    uint8_t i = 0;
-    while (i + 1 < count_[d] && ax > xs[i]) {
-      x0 = xs[i];
-      y0 = ys[i];
-      ++i;
+    while (p != end && ax > p[k]) {
+      x0 = p[k];
+      y0 = p[1 - k];
+      p += 2;
     }
-    const float dx = xs[i] - x0;
-    const float y = dx > 0.0f ? y0 + (ys[i] - y0) * (ax - x0) / dx : ys[i];
+    const float dx = p[k] - x0;
+    const float y = dx > 0.0f ? y0 + (p[1 - k] - y0) * (ax - x0) / dx : p[1 - k];
     return d ? -y : y;
   }
 
-  float cmd_[2][kMaxPoints] = {};
-  float spd_[2][kMaxPoints] = {};
+  float pt_[2][kMaxPoints][2] = {};  ///< [forward|backward][i][command rad/s, speed cm/s], command ascending
   uint8_t count_[2] = {0, 0};
 };
 
