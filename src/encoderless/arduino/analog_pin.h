@@ -23,7 +23,7 @@ namespace encoderless {
 class AnalogPin {
  public:
   /// pin: A0, A1, ... referenceVolts: the ADC reference (V). maxRaw: full-scale count.
-  explicit AnalogPin(uint8_t pin, float referenceVolts = 5.0f, uint16_t maxRaw = 1023)
+  constexpr explicit AnalogPin(uint8_t pin, float referenceVolts = 5.0f, uint16_t maxRaw = 1023)
       : pin_(pin), maxRaw_(maxRaw), referenceVolts_(referenceVolts) {}
 
   /// One conversion, 0..maxRaw() (about 112 µs on a 16 MHz AVR; blocks for it).

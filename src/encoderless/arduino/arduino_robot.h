@@ -19,7 +19,7 @@ namespace detail {
 // Constructed before the Robot base, which keeps references to these.
 template <class ServoT>
 struct ArduinoRobotSeams {
-  ArduinoRobotSeams(uint8_t leftPin, uint8_t rightPin, uint8_t irPin)
+  constexpr ArduinoRobotSeams(uint8_t leftPin, uint8_t rightPin, uint8_t irPin)
       : leftServoPin(leftPin), rightServoPin(rightPin), irAnalog(irPin) {}
   WireBus bus;
   ServoPin<ServoT> leftServoPin;
@@ -36,7 +36,7 @@ class ArduinoRobot : public detail::ArduinoRobotSeams<ServoT>,
 
  public:
   /// Servo signal pins, the IR ranger's analog pin, the MPU6050's address (0x68, or 0x69 with AD0 high).
-  ArduinoRobot(uint8_t leftServoPin, uint8_t rightServoPin, uint8_t irPin, uint8_t imuAddress = 0x68)
+  constexpr ArduinoRobot(uint8_t leftServoPin, uint8_t rightServoPin, uint8_t irPin, uint8_t imuAddress = 0x68)
       : Seams(leftServoPin, rightServoPin, irPin),
         Base(Seams::bus, Seams::leftServoPin, Seams::rightServoPin, Seams::irAnalog, imuAddress) {}
 

@@ -13,7 +13,7 @@ namespace encoderless {
 template <typename EepromT>
 class EepromStorageT {
  public:
-  explicit EepromStorageT(EepromT& eeprom) : eeprom_(&eeprom) {}
+  constexpr explicit EepromStorageT(EepromT& eeprom) : eeprom_(&eeprom) {}
 
   /// Bytes available.
   uint16_t size() const { return uint16_t(eeprom_->length()); }

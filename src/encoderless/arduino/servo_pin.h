@@ -6,7 +6,17 @@
 #ifndef ENCODERLESS_ARDUINO_SERVO_PIN_H
 #define ENCODERLESS_ARDUINO_SERVO_PIN_H
 
+#include <stddef.h>
 #include <stdint.h>
+
+namespace encoderless {
+namespace detail {
+struct PlaceServo {};
+}  // namespace detail
+}  // namespace encoderless
+
+/// Placement with a tag of this library's own, so that <new> is not needed.
+inline void* operator new(size_t, encoderless::detail::PlaceServo, void* where) noexcept { return where; }
 
 namespace encoderless {
 
@@ -15,22 +25,26 @@ class ServoPin {
  public:
   /// pin: the signal pin. minUs/maxUs: the pulse limits handed to attach() (the Servo library
   /// clamps writes to them; 544/2400 µs are its defaults).
-  explicit ServoPin(uint8_t pin, uint16_t minUs = 544, uint16_t maxUs = 2400)
-      : pin_(pin), minUs_(minUs), maxUs_(maxUs) {}
+  // The servo object is made on first use, not here: Servo's constructor is not constexpr, and a
+  // member with such a constructor makes a global robot run ~3 KB of start-up code on AVR instead
+  // of being laid out by the compiler. (It is never destroyed: Servo libraries have trivial
+  // destructors, and the robot lives as long as the sketch.)
+  constexpr explicit ServoPin(uint8_t pin, uint16_t minUs = 544, uint16_t maxUs = 2400)
+      : storage_{}, pin_(pin), minUs_(minUs), maxUs_(maxUs) {}
 
   /// Starts (attaching if needed) or keeps pulsing at pulseUs (µs). Blocks on nothing.
   void writeMicroseconds(uint16_t pulseUs) {
     if (!active_) {
-      servo_.attach(pin_, minUs_, maxUs_);
+      servo().attach(pin_, minUs_, maxUs_);
       active_ = true;
     }
-    servo_.writeMicroseconds(pulseUs);
+    servo().writeMicroseconds(pulseUs);
     pulseUs_ = pulseUs;
   }
 
   /// No pulses at all from now on (detach). Safe to call when already stopped.
   void stop() {
-    if (active_) servo_.detach();
+    if (active_) servo().detach();
     active_ = false;
   }
 
@@ -40,14 +54,18 @@ class ServoPin {
   uint16_t pulseUs() const { return pulseUs_; }
   uint8_t pin() const { return pin_; }
   /// The wrapped servo object (e.g. to call library-specific setup).
-  ServoT& servo() { return servo_; }
+  ServoT& servo() {
+    if (servo_ == nullptr) servo_ = new (detail::PlaceServo(), storage_) ServoT();
+    return *servo_;
+  }
 
  private:
-  ServoT servo_;
+  alignas(ServoT) unsigned char storage_[sizeof(ServoT)];
   uint8_t pin_;
   uint16_t minUs_, maxUs_;
   uint16_t pulseUs_ = 0;
   bool active_ = false;
+  ServoT* servo_ = nullptr;  // into storage_, once made
 };
 
 }  // namespace encoderless

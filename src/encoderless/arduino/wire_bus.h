@@ -81,7 +81,7 @@ class WireBusT {
   static constexpr uint8_t kReadChunk = kBufferLength;
   static constexpr uint8_t kWriteChunk = kBufferLength - 1;
 
-  explicit WireBusT(WireT& wire) : wire_(wire) {}
+  constexpr explicit WireBusT(WireT& wire) : wire_(wire) {}
 
   /// Starts Wire as bus master at clockHz (400 kHz for the MPU6050) and arms the bus timeout
   /// (µs, reset on timeout) where the core supports it. Blocks on nothing.
@@ -184,7 +184,7 @@ constexpr uint8_t kWireBufferLength =
 /// The I2C bus seam over Arduino's Wire: `WireBus bus; bus.begin();` (400 kHz, 5 ms timeout).
 class WireBus : public WireBusT<TwoWire, kWireBufferLength> {
  public:
-  explicit WireBus(TwoWire& wire = Wire) : WireBusT<TwoWire, kWireBufferLength>(wire) {}
+  constexpr explicit WireBus(TwoWire& wire = Wire) : WireBusT<TwoWire, kWireBufferLength>(wire) {}
 };
 
 }  // namespace encoderless
