@@ -24,7 +24,7 @@ struct PidGains {
 
 class Pid {
  public:
-  Pid() {}
+  constexpr Pid() {}
   /// Gains as above, output limit symmetric in output units (<= 0: unlimited).
   Pid(const PidGains& g, float outputLimit) {
     setGains(g);

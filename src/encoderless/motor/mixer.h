@@ -94,7 +94,9 @@ inline MixResult mixRates(const ServoMap& left, const ServoMap& right, float for
 template <class LeftServo, class RightServo>
 class Mixer {
  public:
-  Mixer(LeftServo& left, RightServo& right) : left_(left), right_(right) { last_ = mixRates(lmap_, rmap_, 0, 0); }
+  // last_ is what mixRates() gives for the default (invalid) maps, as a constant.
+  constexpr Mixer(LeftServo& left, RightServo& right)
+      : left_(left), right_(right), last_{0.0f, 0.0f, 0.0f, 0.0f, 1.0f, false, false, false} {}
 
   /// Install the learned maps; until both are valid, drive() only stops the servos.
   void setMaps(const ServoMap& left, const ServoMap& right) {

@@ -44,7 +44,7 @@ struct ServoCommand {
 class ServoMap {
  public:
   /// An empty (invalid) map; toPulse() then always says stop.
-  ServoMap() : positive_{0, 0, 0}, negative_{0, 0, 0}, stopPulseUs_(1500) {}
+  constexpr ServoMap() : positive_{0, 0, 0}, negative_{0, 0, 0}, stopPulseUs_(1500) {}
 
   /// Build from the two directions (positive: the one whose topRateRadS > 0). The stop pulse is
   /// the middle of the dead band between the two zero pulses. Returns InvalidArgument (and leaves
