@@ -52,7 +52,7 @@ class MotionPlanner {
  public:
   static const uint8_t kQueueSize = 8;  // a square is 8 segments
 
-  explicit MotionPlanner(Motors& motors) : motors_(motors) { memset(&st_, 0, sizeof st_); }
+  constexpr explicit MotionPlanner(Motors& motors) : motors_(motors), st_() {}
 
   void setSpeedModel(const SpeedModel& m) { speed_ = m; }
   const SpeedModel& speedModel() const { return speed_; }
