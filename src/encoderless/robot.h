@@ -45,7 +45,7 @@ class Robot {
   typedef Mixer<LeftServo, RightServo> Motors;
 
   /// The parts use the seams given here; nothing is touched until begin().
-  Robot(Bus& bus, LeftServo& left, RightServo& right, Analog& irInput, uint8_t imuAddress = 0x68)
+  constexpr Robot(Bus& bus, LeftServo& left, RightServo& right, Analog& irInput, uint8_t imuAddress = 0x68)
       : imu(bus, imuAddress), motors(left, right), ir(irInput), motion(motors), left_(left), right_(right) {}
 
   /// Start the gyro (raw-gyro mode), the IR ranger and the planner. Returns the gyro's status

@@ -29,7 +29,7 @@ class SharpIr {
   static constexpr uint32_t kWarmUpUs = 53000;
   static constexpr uint32_t kDefaultSamplePeriodUs = 10000;
 
-  explicit SharpIr(Analog& adc, const SharpIrModel& model = SharpIrModel()) : adc_(adc), model_(model) {}
+  constexpr explicit SharpIr(Analog& adc, const SharpIrModel& model = SharpIrModel()) : adc_(adc), model_(model) {}
 
   /// The model turning volts into cm (use your sensor's fit).
   void setModel(const SharpIrModel& model) {
