@@ -109,6 +109,13 @@ namespace detail {
 /// v in [lo, hi] (finite bounds): false for NaN, which fails every comparison, and for +-inf.
 inline bool finiteIn(float v, float lo, float hi) { return v >= lo && v <= hi; }
 
+/// The sign bit of v (true for negative numbers and -0).
+inline bool signBit(float v) {
+  uint32_t bits;
+  memcpy(&bits, &v, sizeof bits);
+  return (bits >> 31) != 0;
+}
+
 inline bool pulseOk(uint16_t p) { return p >= 500 && p <= 2500; }
 
 /// -1, 0, +1 for the side of pulse p relative to stop.
@@ -125,11 +132,36 @@ inline bool sideOk(const ServoSideCalib& s) {
   if (absOf(int32_t(s.topPulseUs) - int32_t(s.stopPulseUs)) <=
       absOf(int32_t(s.deadZonePulseUs) - int32_t(s.stopPulseUs)))
     return false;
-  // Rate grows from the edge to the top and keeps its sign.
-  if (absOf(s.topRateRadS) <= absOf(s.deadZoneRateRadS)) return false;
-  if (s.deadZoneRateRadS != 0.0f && signOf(s.deadZoneRateRadS) != signOf(s.topRateRadS)) return false;
-  if (s.yawSign != 0 && s.yawSign != signOf(s.topRateRadS)) return false;
+  // Rate grows from the edge to the top and keeps its sign. Both are finite here and the top is
+  // not zero, so its sign is its sign bit (cheaper on AVR than comparisons).
+  if (fabsf(s.topRateRadS) <= fabsf(s.deadZoneRateRadS)) return false;
+  const bool topNegative = signBit(s.topRateRadS);
+  if (s.deadZoneRateRadS != 0.0f && signBit(s.deadZoneRateRadS) != topNegative) return false;
+  if (s.yawSign != 0 && s.yawSign != (topNegative ? -1 : 1)) return false;
   return true;
+}
+
+/// A range check of one float field of the record (kept in flash on AVR): its byte offset, bounds.
+struct FieldRange {
+  uint8_t offset;
+  float lo, hi;
+};
+
+/// Index (into `checks`) of the first of checks[from..to) whose field is outside its range (or NaN),
+/// or `to` when all are in range.
+inline uint8_t firstOutOfRange(const CalibrationRecord& r, const FieldRange* checks, uint8_t from, uint8_t to) {
+  for (; from < to; ++from) {
+    FieldRange c;
+#if defined(__AVR__)
+    memcpy_P(&c, &checks[from], sizeof c);
+#else
+    c = checks[from];
+#endif
+    float v;
+    memcpy(&v, reinterpret_cast<const uint8_t*>(&r) + c.offset, sizeof v);
+    if (!finiteIn(v, c.lo, c.hi)) break;
+  }
+  return from;
 }
 
 }  // namespace detail
@@ -180,40 +212,76 @@ inline CalibrationRecord CalibrationRecord::defaults() {
 }
 
 inline FlashStr CalibrationRecord::problem() const {
-  if (!detail::finiteIn(gyroBiasDps, -50.0f, 50.0f)) return ENCODERLESS_FSTR("gyroBiasDps");
-  if (!detail::finiteIn(gyroScale, 0.5f, 1.5f)) return ENCODERLESS_FSTR("gyroScale");
-  for (uint8_t m = 0; m < 2; ++m) {
-    const ServoSideCalib& f = servo[m][kForward];
-    const ServoSideCalib& b = servo[m][kBackward];
-    if (!detail::sideOk(f) || !detail::sideOk(b)) return ENCODERLESS_FSTR("servo side");
-    // Forward and backward of one motor lie on opposite pulse sides and turn the robot opposite ways.
-    if (detail::pulseSide(f.topPulseUs, f.stopPulseUs) == detail::pulseSide(b.topPulseUs, b.stopPulseUs))
-      return ENCODERLESS_FSTR("servo directions on one pulse side");
-    if (signOf(f.topRateRadS) == signOf(b.topRateRadS)) return ENCODERLESS_FSTR("servo direction signs");
-  }
-  if (!detail::finiteIn(pidKp, 1e-4f, 1000.0f)) return ENCODERLESS_FSTR("pidKp");
-  if (!detail::finiteIn(pidKi, 0.0f, 10000.0f)) return ENCODERLESS_FSTR("pidKi");
-  if (!detail::finiteIn(pidKd, 0.0f, 1000.0f)) return ENCODERLESS_FSTR("pidKd");
-  if (!detail::finiteIn(pidKu, 0.0f, 10000.0f)) return ENCODERLESS_FSTR("pidKu");
-  if (!detail::finiteIn(pidTuS, 0.0f, 10.0f)) return ENCODERLESS_FSTR("pidTuS");
-  // A rule this library knows: the last TuningRule value (update when control appends one). Not
-  // tuningConstants(), whose table avr-gcc keeps in RAM.
-  if (pidRule > uint8_t(TuningRule::ZieglerNicholsP)) return ENCODERLESS_FSTR("pidRule");
-  for (uint8_t d = 0; d < 2; ++d) {
-    if (speedPointCount[d] < 1 || speedPointCount[d] > kSpeedPointsMax)
-      return ENCODERLESS_FSTR("speedPointCount");
-    for (uint8_t i = 0; i < speedPointCount[d]; ++i) {
-      const SpeedPoint& p = speed[d][i];
-      if (!detail::finiteIn(p.commandRadS, 1e-3f, 20.0f) || !detail::finiteIn(p.speedCmS, 1e-3f, 200.0f))
-        return ENCODERLESS_FSTR("speed point");
-      if (i > 0 && !(p.commandRadS > speed[d][i - 1].commandRadS))
-        return ENCODERLESS_FSTR("speed points not ascending");
+  // The names problem() returns, by index (packedFlashString).
+  const FlashStr names = ENCODERLESS_FSTR(
+      "gyroBiasDps\0gyroScale\0servo side\0servo directions on one pulse side\0servo direction signs\0"  // 0-4
+      "pidKp\0pidKi\0pidKd\0pidKu\0pidTuS\0pidRule\0"                                                 // 5-10
+      "speedPointCount\0speed point\0speed points not ascending\0"                                    // 11-13
+      "irKVoltCm\0irCVolt\0calibrationDurationS");                                                    // 14-16
+  // The float fields with plain ranges, in the order they are checked (a table: on AVR every
+  // comparison written out costs ~30 bytes of code).
+  static const detail::FieldRange kRanges[]
+#if defined(__AVR__)
+      PROGMEM
+#endif
+      = {
+          {offsetof(CalibrationRecord, gyroBiasDps), -50.0f, 50.0f},
+          {offsetof(CalibrationRecord, gyroScale), 0.5f, 1.5f},
+          {offsetof(CalibrationRecord, pidKp), 1e-4f, 1000.0f},
+          {offsetof(CalibrationRecord, pidKi), 0.0f, 10000.0f},
+          {offsetof(CalibrationRecord, pidKd), 0.0f, 1000.0f},
+          {offsetof(CalibrationRecord, pidKu), 0.0f, 10000.0f},
+          {offsetof(CalibrationRecord, pidTuS), 0.0f, 10.0f},
+          {offsetof(CalibrationRecord, irKVoltCm), 1.0f, 200.0f},
+          {offsetof(CalibrationRecord, irCVolt), -1.0f, 5.0f},
+          {offsetof(CalibrationRecord, calibrationDurationS), 0.0f, 3600.0f},
+      };
+  static_assert(kCalibrationRecordSize <= 255, "FieldRange offsets are one byte");
+  uint8_t bad = 0xFF;  // index into names
+  uint8_t k = detail::firstOutOfRange(*this, kRanges, 0, 2);  // gyro
+  if (k < 2) {
+    bad = k;
+  } else {
+    for (uint8_t m = 0; m < 2 && bad == 0xFF; ++m) {
+      const ServoSideCalib& f = servo[m][kForward];
+      const ServoSideCalib& b = servo[m][kBackward];
+      if (!detail::sideOk(f) || !detail::sideOk(b)) bad = 2;
+      // Forward and backward of one motor lie on opposite pulse sides and turn the robot opposite ways.
+      else if (detail::pulseSide(f.topPulseUs, f.stopPulseUs) == detail::pulseSide(b.topPulseUs, b.stopPulseUs))
+        bad = 3;
+      else if (detail::signBit(f.topRateRadS) == detail::signBit(b.topRateRadS))  // tops non-zero (sideOk)
+        bad = 4;
     }
   }
-  if (!detail::finiteIn(irKVoltCm, 1.0f, 200.0f)) return ENCODERLESS_FSTR("irKVoltCm");
-  if (!detail::finiteIn(irCVolt, -1.0f, 5.0f)) return ENCODERLESS_FSTR("irCVolt");
-  if (!detail::finiteIn(calibrationDurationS, 0.0f, 3600.0f)) return ENCODERLESS_FSTR("calibrationDurationS");
-  return nullptr;
+  if (bad == 0xFF) {
+    k = detail::firstOutOfRange(*this, kRanges, 2, 7);  // PID
+    if (k < 7) bad = uint8_t(k + 3);
+  }
+  // A rule this library knows: the last TuningRule value (update when control appends one). Not
+  // tuningConstants(), whose table avr-gcc keeps in RAM.
+  if (bad == 0xFF && pidRule > uint8_t(TuningRule::ZieglerNicholsP)) bad = 10;
+  for (uint8_t d = 0; d < 2 && bad == 0xFF; ++d) {
+    if (speedPointCount[d] < 1 || speedPointCount[d] > kSpeedPointsMax) {
+      bad = 11;
+      break;
+    }
+    for (uint8_t i = 0; i < speedPointCount[d]; ++i) {
+      const SpeedPoint& p = speed[d][i];
+      if (!detail::finiteIn(p.commandRadS, 1e-3f, 20.0f) || !detail::finiteIn(p.speedCmS, 1e-3f, 200.0f)) {
+        bad = 12;
+        break;
+      }
+      if (i > 0 && !(p.commandRadS > speed[d][i - 1].commandRadS)) {
+        bad = 13;
+        break;
+      }
+    }
+  }
+  if (bad == 0xFF) {
+    k = detail::firstOutOfRange(*this, kRanges, 7, 10);  // IR, duration
+    if (k < 10) bad = uint8_t(k + 7);
+  }
+  return bad == 0xFF ? nullptr : packedFlashString(names, bad);
 }
 
 }  // namespace encoderless
