@@ -217,7 +217,8 @@ void Mpu6050Model::pushFifo(uint8_t b) {
 
 bool Mpu6050Model::dmpRunning() const {
   const uint16_t start = dmpStart();
-  return (regs_[kUserCtrl] & 0x80) && !asleep() && uploadedBytes_ >= kMinUploadBytes && (start == 0x0300 || start == 0x0400);
+  return (regs_[kUserCtrl] & 0x80) && !asleep() && uploadedBytes_ >= kMinUploadBytes &&
+         (start == 0x0300 || start == 0x0400);
 }
 
 double Mpu6050Model::dmpYawErrorRateDps() const {
