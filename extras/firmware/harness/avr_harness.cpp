@@ -74,12 +74,12 @@ const char* RunResult::endName() const {
 struct AvrHarness::PinWatch {
   AvrHarness* self = nullptr;
   uint8_t pin = 0;
-  bool servo = false, profile = false;
+  bool servo = false, profile = false, step = false;
   int level = 0;
   bool sawRise = false;
   bool active = false;               // pulses are arriving (servoWrite sent, servoStop not yet)
   uint64_t riseCycle = 0, lastRiseCycle = 0, lastFallCycle = 0;
-  uint64_t twiAtRise = 0, missingAtRise = 0;
+  uint64_t twiAtRise = 0, missingAtRise = 0, stepsAtRise = 0;
   avr_irq_t* irq = nullptr;
 };
 
@@ -112,6 +112,7 @@ void AvrHarness::checkSymbols() {
   for (auto& w : symbolWatches_) {
     if (!w.inside) {
       if (avr_->pc != w.addr) continue;
+      if (w.name == opt_.stepSymbol) ++stepEntries_;
       w.inside = true;
       w.entrySp = _avr_sp_get(avr_);
       w.entryCycle = avr_->cycle;
@@ -124,6 +125,7 @@ void AvrHarness::checkSymbols() {
       ps.twiCycles.push_back(twiBusyNow() - w.entryTwi);
       ps.twiMissingCycles.push_back(res_.twiMissingCycles - w.entryMissing);
       ps.riseCycles.push_back(w.entryCycle);
+      ps.stepped.push_back(0);
     }
   }
 }
@@ -220,6 +222,11 @@ bool AvrHarness::load() {
     w->profile = true;
     res_.profiles[pin];
   }
+  if (opt_.stepPin >= 0) {
+    PinWatch* w = watch(uint8_t(opt_.stepPin));
+    if (!w) return false;
+    w->step = true;
+  }
   for (auto* w : watches_)
     avr_irq_register_notify(
         w->irq,
@@ -245,7 +252,11 @@ bool AvrHarness::load() {
   avr_connect_irq(avr_io_getirq(avr_, AVR_IOCTL_TWI_GETIRQ(0), TWI_IRQ_OUTPUT), twiIrqs_ + 1);
   avr_connect_irq(twiIrqs_ + 0, avr_io_getirq(avr_, AVR_IOCTL_TWI_GETIRQ(0), TWI_IRQ_INPUT));
 
-  for (const auto& name : opt_.profileSymbols) {
+  std::vector<std::string> watched = opt_.profileSymbols;
+  if (!opt_.stepSymbol.empty() &&
+      std::find(watched.begin(), watched.end(), opt_.stepSymbol) == watched.end())
+    watched.push_back(opt_.stepSymbol);
+  for (const auto& name : watched) {
     long a = symbolAddress(name);
     if (a < 0) {
       fprintf(stderr, "harness: no function '%s' in %s (inlined? see avr-nm -C)\n", name.c_str(), opt_.elf.c_str());
@@ -258,7 +269,10 @@ bool AvrHarness::load() {
     res_.symbolProfiles[name];
   }
 
-  if (opt_.pcProfile) pcCycles_.assign((avr_->flashend + 1) / 2, 0);
+  if (opt_.pcProfile) {
+    pcCycles_.assign((avr_->flashend + 1) / 2, 0);
+    if (opt_.stepPin >= 0) pcStepCycles_.assign((avr_->flashend + 1) / 2, 0);
+  }
   avr_cycle_timer_register_usec(avr_, opt_.tickUs, tickCb, this);
   nextSendUs_ = uint64_t(opt_.sendAtS * 1e6);
   return true;
@@ -309,12 +323,25 @@ void AvrHarness::onPinEdge(uint8_t arduinoPin, uint32_t value) {
   uint64_t c = avr_->cycle;
   const double cyclesPerUs = avr_->frequency / 1e6;
   if (w->profile) profileHigh_ += level ? 1 : -1;
+  if (w->profile && opt_.pcProfile && opt_.stepPin >= 0) {
+    if (level) {
+      flushPcPending(false);
+    } else {
+      flushPcPending(false);
+      pcPending_.swap(pcCurrent_);
+    }
+  }
+  if (w->step && level && opt_.pcProfile) flushPcPending(true);
+  if (w->step && level)
+    for (auto& p : res_.profiles)
+      if (!p.second.stepped.empty()) p.second.stepped.back() = 1;
   if (level) {
     if (w->servo && w->sawRise) res_.pulses[arduinoPin].lastPeriodUs = (c - w->riseCycle) / cyclesPerUs;
     w->riseCycle = c;
     w->sawRise = true;
     w->twiAtRise = twiBusyNow();
     w->missingAtRise = res_.twiMissingCycles;
+    w->stepsAtRise = stepEntries_;
     return;
   }
   if (!w->sawRise) return;
@@ -325,6 +352,7 @@ void AvrHarness::onPinEdge(uint8_t arduinoPin, uint32_t value) {
     ps.twiCycles.push_back(twiBusyNow() - w->twiAtRise);
     ps.twiMissingCycles.push_back(res_.twiMissingCycles - w->missingAtRise);
     ps.riseCycles.push_back(w->riseCycle);
+    ps.stepped.push_back(stepEntries_ != w->stepsAtRise ? 1 : 0);
   }
   if (w->servo) {
     double us = high / cyclesPerUs;
@@ -442,8 +470,19 @@ void AvrHarness::driveInputs(bool force) {
   }
 }
 
+void AvrHarness::flushPcPending(bool step) {
+  std::vector<uint64_t>& h = step ? pcStepCycles_ : pcCycles_;
+  for (const auto& e : pcPending_) h[e.first] += e.second;
+  if (step)  // a step interval counts in the whole-run profile too
+    for (const auto& e : pcPending_) pcCycles_[e.first] += e.second;
+  pcPending_.clear();
+}
+
 // Each PC is charged to the nearest function symbol at or below it.
 void AvrHarness::buildPcProfile() {
+  flushPcPending(false);
+  for (const auto& e : pcCurrent_) pcCycles_[e.first] += e.second;
+  pcCurrent_.clear();
   std::vector<std::pair<long, std::string>> fns;
   for (const auto& sym : symbolList_)
     if (sym.second >= 0 && sym.second <= long(avr_->flashend) && !sym.first.empty() && sym.first[0] != '.' &&
@@ -451,24 +490,29 @@ void AvrHarness::buildPcProfile() {
           sym.first.compare(sym.first.size() - 2, 2, "__") == 0))  // linker constants (__DATA_REGION_LENGTH__)
       fns.emplace_back(sym.second, sym.first);
   std::sort(fns.begin(), fns.end());
-  std::map<std::string, uint64_t> byName;
-  for (size_t w = 0; w < pcCycles_.size(); ++w) {
-    if (!pcCycles_[w]) continue;
-    res_.pcProfileCycles += pcCycles_[w];
-    long pc = long(w * 2);
-    auto it = std::upper_bound(fns.begin(), fns.end(), std::make_pair(pc, std::string("\xff")));
-    std::string name = it == fns.begin() ? "?" : std::prev(it)->second;
-    int status = 0;
-    char* d = abi::__cxa_demangle(name.c_str(), nullptr, nullptr, &status);
-    if (status == 0 && d) name = d;
-    free(d);
-    byName[name] += pcCycles_[w];
-  }
-  res_.pcProfile.assign(byName.begin(), byName.end());
-  std::sort(res_.pcProfile.begin(), res_.pcProfile.end(),
-            [](const std::pair<std::string, uint64_t>& a, const std::pair<std::string, uint64_t>& b) {
-              return a.second > b.second;
-            });
+  auto build = [&](const std::vector<uint64_t>& hist, std::vector<std::pair<std::string, uint64_t>>* out,
+                   uint64_t* total) {
+    std::map<std::string, uint64_t> byName;
+    for (size_t w = 0; w < hist.size(); ++w) {
+      if (!hist[w]) continue;
+      *total += hist[w];
+      long pc = long(w * 2);
+      auto it = std::upper_bound(fns.begin(), fns.end(), std::make_pair(pc, std::string("\xff")));
+      std::string name = it == fns.begin() ? "?" : std::prev(it)->second;
+      int status = 0;
+      char* d = abi::__cxa_demangle(name.c_str(), nullptr, nullptr, &status);
+      if (status == 0 && d) name = d;
+      free(d);
+      byName[name] += hist[w];
+    }
+    out->assign(byName.begin(), byName.end());
+    std::sort(out->begin(), out->end(),
+              [](const std::pair<std::string, uint64_t>& a, const std::pair<std::string, uint64_t>& b) {
+                return a.second > b.second;
+              });
+  };
+  build(pcCycles_, &res_.pcProfile, &res_.pcProfileCycles);
+  if (!pcStepCycles_.empty()) build(pcStepCycles_, &res_.pcProfileSteps, &res_.pcProfileStepCycles);
 }
 
 void AvrHarness::saveEeprom() {
@@ -498,8 +542,12 @@ RunResult AvrHarness::run() {
     int st = avr_run(avr_);
     if (!symbolWatches_.empty()) checkSymbols();
     // The instruction at lastPc_ (and any interrupt entry it led to) took the cycles just spent.
-    if (opt_.pcProfile && (profileHigh_ > 0 || opt_.profilePins.empty()) && (lastPc_ >> 1) < pcCycles_.size())
-      pcCycles_[lastPc_ >> 1] += avr_->cycle - lastPcCycle_;
+    if (opt_.pcProfile && (profileHigh_ > 0 || opt_.profilePins.empty()) && (lastPc_ >> 1) < pcCycles_.size()) {
+      if (opt_.stepPin >= 0)
+        pcCurrent_.emplace_back(lastPc_ >> 1, uint32_t(avr_->cycle - lastPcCycle_));
+      else
+        pcCycles_[lastPc_ >> 1] += avr_->cycle - lastPcCycle_;
+    }
     if (st == cpu_Crashed) {
       res_.end = RunResult::End::Crashed;
       break;

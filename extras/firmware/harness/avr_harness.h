@@ -32,6 +32,8 @@ struct HarnessOptions {
   std::vector<uint8_t> inputPins;   // Arduino pins driven from Board::digitalRead every tick
   std::vector<uint8_t> profilePins;  // Arduino pins whose high intervals are timed (cycles)
   std::vector<std::string> profileSymbols;  // functions timed from entry to return (cycles)
+  std::string stepSymbol;           // marks the profile-pin intervals in which this function ran
+  int stepPin = -1;                 // a rising edge here marks the last finished profile-pin interval
   std::string sendText;             // bytes fed to UART0 RX, one per ms, from simulated time sendAtS
   double sendAtS = 0.0;
   std::string uartPrefix;           // printed before every UART line
@@ -60,6 +62,7 @@ struct ProfileStats {
   std::vector<uint64_t> twiCycles;
   std::vector<uint64_t> twiMissingCycles;
   std::vector<uint64_t> riseCycles;
+  std::vector<uint8_t> stepped;     // per interval: HarnessOptions::stepSymbol was entered in it
 };
 
 struct RunResult {
@@ -83,6 +86,8 @@ struct RunResult {
   std::map<std::string, ProfileStats> symbolProfiles;  // keyed by the name asked for
   std::vector<std::pair<std::string, uint64_t>> pcProfile;  // function (demangled), cycles; largest first
   uint64_t pcProfileCycles = 0;     // cycles the PC profile covers
+  std::vector<std::pair<std::string, uint64_t>> pcProfileSteps;  // the same, step intervals only
+  uint64_t pcProfileStepCycles = 0;
   double simulatedMHz() const { return wallS > 0 ? cycles / wallS / 1e6 : 0; }
   /// Per second of this process's CPU time (steadier than wall time on a shared machine).
   double simulatedMHzCpu() const { return cpuS > 0 ? cycles / cpuS / 1e6 : 0; }
@@ -126,10 +131,14 @@ class AvrHarness {
   };
   void checkSymbols();
   void buildPcProfile();
+  void flushPcPending(bool step);
   std::vector<uint64_t> pcCycles_;  // by word address
+  std::vector<uint64_t> pcStepCycles_;  // by word address, intervals marked by the step pin
+  std::vector<std::pair<uint32_t, uint32_t>> pcPending_, pcCurrent_;  // (word, cycles) not yet classified
   uint64_t lastPcCycle_ = 0;
   uint32_t lastPc_ = 0;
   int profileHigh_ = 0;             // profile pins currently high
+  uint64_t stepEntries_ = 0;        // times stepSymbol was entered
   std::vector<SymbolWatch> symbolWatches_;
   void advanceWorld();
   uint64_t usNow() const;

@@ -32,11 +32,16 @@ void usage() {
       "  --input-pins P,...      digital inputs driven from the board (e.g. the button)\n"
       "  --profile-pins P,...    pins whose high intervals are timed in cycles\n"
       "  --profile-symbol NAME   a function timed from entry to return in cycles (repeatable)\n"
+      "  --step-symbol NAME      splits the --profile-pins intervals into those in which this function\n"
+      "                          ran (step_*) and the others (poll_*)\n"
+      "  --step-pin P            the same split by the sketch: a pulse on P after an interval marks it\n"
       "  --send TEXT             bytes typed into UART0 (one per ms) from --send-at S\n"
       "  --prefix TEXT           printed before each UART line\n"
       "  --quiet                 do not print UART lines\n"
       "  --stats FILE            write key=value results\n"
       "  --pulses-csv FILE       write every servo pulse (time_s,pin,width_us)\n"
+      "  --profile-csv FILE      every profiled interval: source,start_s,cycles,twi_cycles,\n"
+      "                          twi_unsimulated_cycles,stepped\n"
       "  --tick-us N             world/input tick period (default 250)\n"
       "  --pc-profile N          print the N functions that took most cycles (inside the\n"
       "                          --profile-pins intervals if any, else the whole run)\n"
@@ -82,7 +87,36 @@ uint64_t percentile(std::vector<uint64_t> v, double q) {
   return v[std::min(i, v.size() - 1)];
 }
 
-void writeProfile(std::ostream& f, const std::string& k, const firmware::ProfileStats& s) {
+void writeProfileOne(std::ostream& f, const std::string& k, const firmware::ProfileStats& s);
+
+// Intervals with stepped == want, as their own ProfileStats.
+firmware::ProfileStats subset(const firmware::ProfileStats& s, uint8_t want) {
+  firmware::ProfileStats o;
+  for (size_t i = 0; i < s.highCycles.size(); ++i)
+    if (i < s.stepped.size() && s.stepped[i] == want) {
+      o.highCycles.push_back(s.highCycles[i]);
+      o.twiCycles.push_back(s.twiCycles[i]);
+      o.twiMissingCycles.push_back(s.twiMissingCycles[i]);
+      o.riseCycles.push_back(s.riseCycles[i]);
+      o.stepped.push_back(want);
+    }
+  return o;
+}
+
+void writeProfile(std::ostream& f, const std::string& k, const firmware::ProfileStats& s, bool split) {
+  writeProfileOne(f, k, s);
+  if (!split) return;
+  writeProfileOne(f, k + "step_", subset(s, 1));
+  writeProfileOne(f, k + "poll_", subset(s, 0));
+  // Share of the CPU the intervals took over the span they cover.
+  if (s.riseCycles.size() > 1) {
+    uint64_t sum = 0;
+    for (uint64_t c : s.highCycles) sum += c;
+    f << k << "cpu_share=" << double(sum) / double(s.riseCycles.back() + s.highCycles.back() - s.riseCycles.front()) << "\n";
+  }
+}
+
+void writeProfileOne(std::ostream& f, const std::string& k, const firmware::ProfileStats& s) {
   std::vector<uint64_t> compute(s.highCycles.size());
   for (size_t i = 0; i < compute.size(); ++i) compute[i] = s.highCycles[i] - s.twiCycles[i];
   double rateHz = 0;
@@ -92,6 +126,7 @@ void writeProfile(std::ostream& f, const std::string& k, const firmware::Profile
     << k << "median_cycles=" << percentile(s.highCycles, 0.5) << "\n"
     << k << "max_cycles=" << percentile(s.highCycles, 1.0) << "\n"
     << k << "twi_median_cycles=" << percentile(s.twiCycles, 0.5) << "\n"
+    << k << "p90_cycles=" << percentile(s.highCycles, 0.9) << "\n"
     << k << "twi_max_cycles=" << percentile(s.twiCycles, 1.0) << "\n"
     << k << "compute_median_cycles=" << percentile(compute, 0.5) << "\n"
     << k << "compute_max_cycles=" << percentile(compute, 1.0) << "\n"
@@ -113,6 +148,7 @@ int main(int argc, char** argv) {
   std::vector<std::vector<double>> walls, arenas;
   std::string truthCsv;
   int pcTop = 0;
+  std::string profileCsv;
   double wallCm = -1, arenaCm = -1;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
@@ -143,12 +179,15 @@ int main(int argc, char** argv) {
     else if (a == "--truth-csv") truthCsv = next();
     else if (a == "--profile-pins") opt.profilePins = parsePins(next());
     else if (a == "--profile-symbol") opt.profileSymbols.push_back(next());
+    else if (a == "--step-symbol") opt.stepSymbol = next();
+    else if (a == "--step-pin") opt.stepPin = atoi(next().c_str());
     else if (a == "--send") opt.sendText = next();
     else if (a == "--send-at") opt.sendAtS = atof(next().c_str());
     else if (a == "--prefix") opt.uartPrefix = next();
     else if (a == "--quiet") opt.echoUart = false;
     else if (a == "--stats") statsFile = next();
     else if (a == "--pulses-csv") opt.pulsesCsv = next();
+    else if (a == "--profile-csv") profileCsv = next();
     else if (a == "--tick-us") opt.tickUs = uint32_t(atoi(next().c_str()));
     else if (a == "--pc-profile") opt.pcProfile = true, pcTop = atoi(next().c_str());
     else if (a == "--robot") robotFile = next();
@@ -259,11 +298,31 @@ int main(int argc, char** argv) {
             (unsigned long long)percentile(s.twiCycles, 0.5), (unsigned long long)percentile(s.highCycles, 1.0));
   }
 
+  if (!profileCsv.empty()) {
+    FILE* f = fopen(profileCsv.c_str(), "w");
+    if (f) {
+      fprintf(f, "source,start_s,cycles,twi_cycles,twi_unsimulated_cycles,stepped\n");
+      auto dump = [f](const std::string& src, const firmware::ProfileStats& s) {
+        for (size_t i = 0; i < s.highCycles.size(); ++i)
+          fprintf(f, "%s,%.7f,%llu,%llu,%llu,%d\n", src.c_str(), s.riseCycles[i] / 16e6, (unsigned long long)s.highCycles[i],
+                  (unsigned long long)s.twiCycles[i], (unsigned long long)s.twiMissingCycles[i],
+                  i < s.stepped.size() ? s.stepped[i] : 0);
+      };
+      for (const auto& p : r.profiles) dump("pin" + std::to_string(p.first), p.second);
+      for (const auto& p : r.symbolProfiles) dump(p.first, p.second);
+      fclose(f);
+    }
+  }
+  auto printProfile = [pcTop](const char* what, const std::vector<std::pair<std::string, uint64_t>>& prof,
+                              uint64_t total) {
+    fprintf(stderr, "harness: cycles by function, %s (%llu cycles):\n", what, (unsigned long long)total);
+    for (int i = 0; i < pcTop && i < int(prof.size()); ++i)
+      fprintf(stderr, "  %5.1f %%  %12llu  %s\n", 100.0 * prof[i].second / double(total ? total : 1),
+              (unsigned long long)prof[i].second, prof[i].first.c_str());
+  };
   if (opt.pcProfile) {
-    fprintf(stderr, "harness: cycles by function (%llu cycles profiled):\n", (unsigned long long)r.pcProfileCycles);
-    for (int i = 0; i < pcTop && i < int(r.pcProfile.size()); ++i)
-      fprintf(stderr, "  %5.1f %%  %12llu  %s\n", 100.0 * r.pcProfile[i].second / double(r.pcProfileCycles ? r.pcProfileCycles : 1),
-              (unsigned long long)r.pcProfile[i].second, r.pcProfile[i].first.c_str());
+    printProfile(opt.profilePins.empty() ? "whole run" : "inside the profiled intervals", r.pcProfile, r.pcProfileCycles);
+    if (opt.stepPin >= 0) printProfile("step intervals only", r.pcProfileSteps, r.pcProfileStepCycles);
   }
 #ifdef EL_HAVE_ROBOT_BOARD
   if (robot) {
@@ -313,8 +372,10 @@ int main(int argc, char** argv) {
       }
       f << "\n";
     }
-    for (const auto& p : r.profiles) writeProfile(f, "profile" + std::to_string(p.first) + "_", p.second);
-    for (const auto& p : r.symbolProfiles) writeProfile(f, "symbol_" + p.first + "_", p.second);
+    for (const auto& p : r.profiles)
+      writeProfile(f, "profile" + std::to_string(p.first) + "_", p.second,
+                   !opt.stepSymbol.empty() || opt.stepPin >= 0);
+    for (const auto& p : r.symbolProfiles) writeProfile(f, "symbol_" + p.first + "_", p.second, false);
 #ifdef EL_HAVE_ROBOT_BOARD
     if (robot) {
       const sim::Pose& p = robot->world->pose();
