@@ -239,18 +239,16 @@ class MotionPlanner {
     const float limit = cfg_.turnRateLimitDps > 0.0f && cfg_.turnRateLimitDps < m ? cfg_.turnRateLimitDps : m;
     pid_.reset();
     pid_.setOutputLimit(limit);
-    // Timeout = factor x the time the segment should take + a margin.
-    const float turnS = absOf(st_.seg.headingDeltaDeg) / maxOf(limit, 1.0f);
-    float expectS = st_.seg.durationS;
-    if (isPath(st_.seg.kind)) {
-      const float v = st_.seg.speedCmS;
-      expectS = absOf(st_.seg.distanceCm) / maxOf(v, cfg_.minSpeedCmS) + v / accelCmS2() +
-                (st_.seg.kind == SegmentKind::Arc ? turnS : 0.0f);
-    } else if (st_.seg.kind == SegmentKind::Turn) {
-      expectS = absOf(st_.seg.headingDeltaDeg) / maxOf(0.5f * limit, 1.0f) + 1.0f;
-    } else if (st_.seg.kind == SegmentKind::Pause) {
-      halt();
+    // Timeout = factor x the time the segment should take + a margin. A turn's own part is at
+    // half the rate limit plus a second to settle; an arc's turning counts the same way.
+    const SegmentKind k = st_.seg.kind;
+    float expectS = st_.seg.durationS;  // Drive, Pause
+    if (k != SegmentKind::Drive && k != SegmentKind::Pause) {
+      const float v = st_.seg.speedCmS;  // 0 for a turn, whose distance is 0 too
+      expectS = absOf(st_.seg.distanceCm) / maxOf(maxOf(v, cfg_.minSpeedCmS), 0.01f) + v / accelCmS2() +
+                absOf(st_.seg.headingDeltaDeg) / maxOf(0.5f * limit, 1.0f) + (k == SegmentKind::Turn ? 1.0f : 0.0f);
     }
+    if (k == SegmentKind::Pause) halt();
     st_.timeoutS = cfg_.timeoutFactor * expectS + cfg_.timeoutMarginS;
     if (st_.seg.kind == SegmentKind::Drive && !(st_.seg.durationS > 0.0f)) st_.timeoutS = 3e38f;  // until stop()
     return true;
@@ -286,8 +284,8 @@ class MotionPlanner {
   }
 
   Status finish() {
-    if (st_.seg.kind == SegmentKind::Turn || st_.seg.kind == SegmentKind::Arc) st_.targetDeg = st_.startTarget + st_.seg.headingDeltaDeg;
-    else if (st_.seg.kind == SegmentKind::Drive) st_.targetDeg = st_.currentTarget;
+    // (A straight's and a pause's heading change is 0; a drive's field holds its turn rate.)
+    st_.targetDeg = st_.seg.kind == SegmentKind::Drive ? st_.currentTarget : st_.startTarget + st_.seg.headingDeltaDeg;
     st_.running = false;
     const bool more = !queue_.empty();
     // Keep rolling into a following distance segment the same way round; otherwise stop.
