@@ -62,9 +62,7 @@ void loop() {
       turning = true;
       Serial.print(F("bounce "));
       Serial.print(++bounces);
-      Serial.print(F(": wall at "));
-      Serial.print(lroundf(robot.ir.distanceCm()));
-      Serial.print(F(" cm, turning "));
+      Serial.print(F(": turning "));
       Serial.print(deg);
       Serial.println(F(" deg"));
     }
