@@ -14,7 +14,11 @@
 using namespace encoderless;
 
 const float kSpeedCmS = 5.0f;
-const float kWallCm = 15.0f;  // the body is about 7 cm in front of the axle, the sensor 5 cm
+const float kWallCm = 15.0f;    // the body is about 7 cm in front of the axle, the sensor 5 cm
+const float kArenaCm = 400.0f;  // the thesis's arena: 4 m x 4 m
+// A wall met at a grazing angle may send no echo back to the IR ranger, and the robot would push
+// against it for ever: a leg that lasts longer than 1.5 arena widths ends with a bounce as well.
+const float kMaxLegS = 1.5f * kArenaCm / kSpeedCmS;
 
 ArduinoRobot<Servo> robot(7, 6, A0);  // left servo pin, right servo pin, IR pin
 EepromStorage eeprom;
@@ -42,7 +46,7 @@ void setup() {
   robot.imu.calibrateAtRest(micros());
   while (robot.imu.isCalibrating()) robot.update();
   robot.motion.begin(micros(), robot.yawDeg());
-  robot.motion.drive(kSpeedCmS, 0.0f);  // straight on until stopped
+  robot.motion.drive(kSpeedCmS, 0.0f, kMaxLegS);  // straight on until stopped, or the leg ran out
 }
 
 void loop() {
@@ -55,7 +59,7 @@ void loop() {
     // A wall ahead: in range and close, or so close the sensor folds back.
     const Status ir = robot.ir.status();
     const bool wall = (ir == Status::Ok && robot.ir.distanceCm() < kWallCm) || ir == Status::TooClose;
-    if (wall) {
+    if (wall || robot.motion.isDone()) {
       const int16_t deg = int16_t(random(90, 271));
       robot.motion.stop();
       robot.motion.turn(float(deg));
@@ -67,7 +71,7 @@ void loop() {
       Serial.println(F(" deg"));
     }
   } else if (robot.motion.isDone()) {
-    robot.motion.drive(kSpeedCmS, 0.0f);
+    robot.motion.drive(kSpeedCmS, 0.0f, kMaxLegS);
     turning = false;
   }
 }

@@ -21,6 +21,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include <random>
 #include <string>
 #include <vector>
 
@@ -189,6 +190,7 @@ struct Rig {
   CalibrationRecord calib;
   double path0 = 0;
   uint32_t tickUs = kTickUs;
+  float yaw0 = 0;  // the gyro's yaw when the true pose was set to 0
 
   explicit Rig(const sim::RobotConfig& cfg, uint32_t seed)
       : world(cfg, seed),
@@ -239,6 +241,7 @@ struct Rig {
       idle(1.0);
     }
     robot.motion.begin(now(), robot.yawDeg());
+    yaw0 = robot.yawDeg();
     // Measure from here: the pose after tuning is the origin of the run.
     sim::Pose p;
     world.setPose(p);
@@ -502,4 +505,59 @@ TEST_CASE("a turn with the servos unpowered ends as Stalled; one that cannot fin
     CHECK(r.headingDeg() > 20.0);  // it did turn, just too slowly: not a stall
     CHECK(r.robot.motion.isDone());
   }
+}
+
+TEST_CASE("wall bounce (examples/WallBounce's loop) in a 1.5 m arena") {
+  // The example's strategy on the same planner calls: drive until the IR sees a wall within 15 cm
+  // or the leg has lasted 1.5 arena widths (a wall met at a grazing angle gives the IR no echo),
+  // stop, turn by a random 90..270 deg, drive on. Legs must stay straight (heading held), turns
+  // must not fail, and the robot must keep bouncing.
+  Rig r(defaultRobot(), 1);
+  r.start();
+  const float arenaCm = 150.0f, legS = 1.5f * arenaCm / 5.0f;
+  r.world.addArena(-75, -75, 75, 75);
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> angle(90, 270);
+  REQUIRE(r.robot.motion.drive(5.0f, 0.0f, legS) == Status::Ok);
+  bool turning = false;
+  int bounces = 0, legsTimedOut = 0, failures = 0;
+  double worstLegHeadingErr = 0;
+  const uint64_t blocked0 = r.world.blockedSteps();
+  const double durationS = 300;
+  for (int i = 0; i < int(durationS * 1e6 / r.tickUs); ++i) {
+    const Status s = r.tick();
+    if (s == Status::Stalled || s == Status::Timeout) ++failures;
+    if (!turning) {
+      const Status ir = r.robot.ir.status();
+      const bool wall = (ir == Status::Ok && r.robot.ir.distanceCm() < 15.0f) || ir == Status::TooClose;
+      if (r.robot.motion.currentSegment() == SegmentKind::Drive && !r.world.touchingWall() &&
+          r.robot.motion.commandedSpeedCmS() > 4.9f)
+        worstLegHeadingErr =
+            fmax(worstLegHeadingErr, fabs(r.headingDeg() - (r.robot.motion.targetHeadingDeg() - r.yaw0)));
+      if (wall || r.robot.motion.isDone()) {
+        if (!wall) ++legsTimedOut;
+        r.robot.motion.stop();
+        REQUIRE(r.robot.motion.turn(float(angle(rng))) == Status::Ok);
+        turning = true;
+        ++bounces;
+      }
+    } else if (r.robot.motion.isDone()) {
+      REQUIRE(r.robot.motion.drive(5.0f, 0.0f, legS) == Status::Ok);
+      turning = false;
+    }
+  }
+  const double blockedS = (r.world.blockedSteps() - blocked0) * r.world.stepUs() * 1e-6;
+  printf("wall bounce 300 s in a 150 cm arena: %d bounces (%d after a leg ran out), %d failed turns, path %.0f cm, "
+         "%.1f s pushing a wall, worst heading error on a free leg %.2f deg\n",
+         bounces, legsTimedOut, failures, r.path(), blockedS, worstLegHeadingErr);
+  sim::SvgPlot plot("Wall bounce, 300 s in a 1.5 m arena (virtual GNBot)", "x (cm)", "y (cm)");
+  sim::PlotStyle wall;
+  wall.color = "#444444";
+  plot.addPath("arena", {-75, 75, 75, -75, -75}, {-75, -75, 75, 75, -75}, wall);
+  plot.addPath("robot", xs(r.truth), ys(r.truth));
+  CHECK(plot.write(outDir() + "/motion_wall_bounce.svg"));
+  CHECK(r.truth.writeCsv(outDir() + "/motion_wall_bounce.csv"));
+  CHECK(bounces >= int(durationS / legS));  // at least one bounce per leg time
+  CHECK(failures == 0);
+  CHECK(worstLegHeadingErr < 2.0);
 }
