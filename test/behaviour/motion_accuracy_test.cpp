@@ -130,7 +130,8 @@ void idealServoSides(const sim::World& w, sim::Side s, ServoSideCalib out[2]) {
   }
 }
 
-CalibrationRecord idealCalibration(sim::World& w) {
+// commandsRadS (n of them, ascending): measure the speed model at these commands instead.
+CalibrationRecord idealCalibration(sim::World& w, const float* commandsRadS = nullptr, uint8_t n = 0) {
   CalibrationRecord r = CalibrationRecord::defaults();
   REQUIRE(w.imu() != nullptr);
   r.gyroBiasDps = float(w.imu()->trueBiasDps(2));
@@ -160,9 +161,10 @@ CalibrationRecord idealCalibration(sim::World& w) {
     const float top = maxForwardRadS(lm, rm, back);
     REQUIRE(top > 0.2f);
     const float want[kSpeedPointsMax] = {0.5f * cruise, cruise, 1.5f * cruise, 0.0f};
-    for (uint8_t i = 0; i < kSpeedPointsMax; ++i) {
-      float c = top;
-      if (want[i] > 0.0f) {  // bisection on the (nearly monotonic) true curve
+    const uint8_t points = commandsRadS ? n : kSpeedPointsMax;
+    for (uint8_t i = 0; i < points; ++i) {
+      float c = commandsRadS ? fminf(commandsRadS[i], top) : top;
+      if (!commandsRadS && want[i] > 0.0f) {  // bisection on the (nearly monotonic) true curve
         float a = 0.0f, b = top;
         for (int k = 0; k < 40; ++k) (speedAt(0.5f * (a + b)) < want[i] ? a : b) = 0.5f * (a + b);
         c = 0.5f * (a + b);
@@ -171,7 +173,7 @@ CalibrationRecord idealCalibration(sim::World& w) {
       r.speed[d][i].commandRadS = c;
       r.speed[d][i].speedCmS = float(speedAt(c));
     }
-    r.speedPointCount[d] = kSpeedPointsMax;
+    r.speedPointCount[d] = points;
   }
   r.irKVoltCm = float(w.robot().ir.kVcm);
   r.irCVolt = float(w.robot().ir.cV);
@@ -191,6 +193,8 @@ struct Rig {
   double path0 = 0;
   uint32_t tickUs = kTickUs;
   float yaw0 = 0;  // the gyro's yaw when the true pose was set to 0
+  const float* speedCommands = nullptr;  // see idealCalibration()
+  uint8_t speedCommandCount = 0;
 
   explicit Rig(const sim::RobotConfig& cfg, uint32_t seed)
       : world(cfg, seed),
@@ -215,7 +219,7 @@ struct Rig {
   // Start the gyro, install the ideal calibration, tune the heading PID with the relay tuner.
   void start(const CalibrationRecord* given = nullptr) {
     REQUIRE(robot.begin(now()) == Status::Ok);
-    calib = given ? *given : idealCalibration(world);
+    calib = given ? *given : idealCalibration(world, speedCommands, speedCommandCount);
     REQUIRE(robot.apply(calib) == Status::Ok);
     idle(0.3);
     if (!given) {
@@ -560,4 +564,51 @@ TEST_CASE("wall bounce (examples/WallBounce's loop) in a 1.5 m arena") {
   CHECK(bounces >= int(durationS / legS));  // at least one bounce per leg time
   CHECK(failures == 0);
   CHECK(worstLegHeadingErr < 2.0);
+}
+
+TEST_CASE("for comparison: the speed model measured where SelfCalibration measures it") {
+  // SelfCalibrationConfig::speedsRadS (0.35, 0.65, 1.0 rad/s) instead of points at the cruise
+  // speed. The shapes still close (that is the gyro's work); the sizes show what the interpolation
+  // between the measured speeds costs on this robot's curved response at 5 cm/s.
+  const float commands[3] = {0.35f, 0.65f, 1.0f};
+  double along = 0, farCorner = 0, diameter = 0;
+  {
+    Rig r(defaultRobot(), 1);
+    r.speedCommands = commands;
+    r.speedCommandCount = 3;
+    r.start();
+    REQUIRE(r.robot.motion.straight(100.0f, 5.0f) == Status::Ok);
+    CHECK(r.run(120) == Status::Ok);
+    along = r.world.pose().xCm - 100.0;
+    CHECK(fabs(r.world.pose().yCm) < 2.0);
+  }
+  {
+    Rig r(defaultRobot(), 1);
+    r.speedCommands = commands;
+    r.speedCommandCount = 3;
+    r.start();
+    REQUIRE(r.robot.motion.square(30.0f, 5.0f) == Status::Ok);
+    CHECK(r.run(120) == Status::Ok);
+    CHECK(hypot(r.world.pose().xCm, r.world.pose().yCm) < 1.5);
+    double best = 1e9;
+    for (const sim::TruthSample& t : r.truth.samples()) {
+      const double d = hypot(t.xCm - 30, t.yCm - 30);
+      if (d < best) best = d, farCorner = hypot(t.xCm, t.yCm) / hypot(30.0, 30.0);
+    }
+  }
+  {
+    Rig r(defaultRobot(), 1);
+    r.speedCommands = commands;
+    r.speedCommandCount = 3;
+    r.start();
+    REQUIRE(r.robot.motion.circle(30.0f, 5.0f) == Status::Ok);
+    CHECK(r.run(120) == Status::Ok);
+    double cx, cy, radius;
+    fitCircle(xs(r.truth), ys(r.truth), cx, cy, radius);
+    diameter = 2 * radius;
+    CHECK(hypot(r.world.pose().xCm, r.world.pose().yCm) < 1.5);
+  }
+  printf("speed points at 0.35/0.65/1.0 rad/s, seed 1: 1 m straight %+.2f cm along, square scale %.3f, circle "
+         "diameter %.2f cm (%+.2f %%)\n",
+         along, farCorner, diameter, (diameter / 30.0 - 1.0) * 100.0);
 }
