@@ -37,6 +37,14 @@ endforeach()
 if(EXISTS "${EL_ROOT}/extras/sim/CMakeLists.txt")
   add_subdirectory("${EL_ROOT}/extras/sim" sim)
 endif()
+# The native Arduino runtime (the example sketches on the virtual robot) and its tests.
+if(EXISTS "${EL_ROOT}/extras/sim/arduino/CMakeLists.txt" AND NOT TARGET encoderless_arduino_sim)
+  add_subdirectory("${EL_ROOT}/extras/sim/arduino" arduino)
+endif()
+# The main job's programs (extras/sim/run; test/stages/70-mainjob.sh runs a short version).
+if(EXISTS "${EL_ROOT}/extras/sim/mainjob/CMakeLists.txt" AND EXISTS "${EL_ROOT}/examples/SelfCalibrate/SelfCalibrate.ino")
+  add_subdirectory("${EL_ROOT}/extras/sim/mainjob" mainjob)
+endif()
 
 # test/behaviour/*_test.cpp: library components driven in the virtual robot (C++17, links the sim).
 file(GLOB EL_BEHAVIOUR_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/behaviour/*_test.cpp")

@@ -136,6 +136,8 @@ arduino_headers='Arduino|WProgram|Wire|Servo|EEPROM|SPI|SoftwareSerial|HardwareS
 
 # shellcheck disable=SC2086
 {
-  strip_code $sources | grep -E ':[0-9]+:.*(\b(malloc|calloc|realloc)[[:space:]]*\(|\bnew\b|\bthrow\b|\btry[[:space:]]*\{|\bcatch[[:space:]]*\()'
+  # placement new (`new (where) T`, `operator new(size_t, tag, void*)`) allocates nothing: allowed
+  strip_code $sources | grep -E ':[0-9]+:.*(\b(malloc|calloc|realloc)[[:space:]]*\(|\bnew\b|\bthrow\b|\btry[[:space:]]*\{|\bcatch[[:space:]]*\()' \
+    | grep -vE 'operator new[[:space:]]*\(|\bnew[[:space:]]*\('
 } | rule no-heap-no-exceptions "heap allocation or exceptions (malloc, new, throw, try/catch)"
 exit 0

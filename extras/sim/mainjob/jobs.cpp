@@ -86,6 +86,7 @@ JobOptions parseJobOptions(int argc, char** argv, const char* usage) {
     else if (a == "--wall-bounce-s") o.wallBounceS = atof(value().c_str());
     else if (a == "--population") o.population = atoi(value().c_str());
     else if (a == "--jobs") o.jobs = atoi(value().c_str());
+    else if (a == "--member") o.member = atoi(value().c_str());
     else {
       fprintf(stderr, "%s", usage);
       exit(a == "--help" ? 0 : 64);

@@ -61,8 +61,9 @@ Member randomise(const sim::RobotConfig& base, uint32_t seed) {
 }
 
 // One robot, in a child process: prints "RESULT <i> <ok> <calibration s> <closure cm> <reason>".
-void runMember(int i, const Member& m, int fd) {
+void runMember(int i, const Member& m, int fd, bool echo = false) {
   Session s(m.cfg, m.cfg.seed);
+  s.board().setEchoSerial(echo);
   {  // the robot's own IR fit, stored as IrSensorFit does
     sim::SharpIrModel ir(m.cfg.ir, 1);
     const float v10 = float(ir.curveVolts(10)), v40 = float(ir.curveVolts(40));
@@ -117,6 +118,11 @@ void runMember(int i, const Member& m, int fd) {
 int populationJob(const JobOptions& o) {
   const sim::RobotConfig base = sim::loadRobotFile(o.robotFile);
   const int n = o.population;
+  if (o.member >= 0) {  // one robot of the population, in this process, its Serial shown
+    const Member m = randomise(base, o.seed * 1000003u + uint32_t(o.member));
+    runMember(o.member, m, 1, true);
+    return 0;
+  }
   std::vector<std::string> results(n);
   int next = 0, running = 0, done = 0;
   std::map<pid_t, std::pair<int, int>> kids;  // pid -> (member, read fd)

@@ -219,6 +219,16 @@ class SelfCalibration {
         out.print(ENCODERLESS_FSTR(" us"));
         break;
       case Status::NoOscillation: out.print(ENCODERLESS_FSTR("no sustained oscillation at any gain")); break;
+      case Status::InvalidArgument:
+        if (failedStep_ == CalibStep::Done && rec_ && rec_->problem()) {
+          out.print(ENCODERLESS_FSTR("implausible result: "));
+          out.print(rec_->problem());
+          break;
+        }
+        out.print(toString(failedStep_));
+        out.print(ENCODERLESS_FSTR(": "));
+        out.print(toString(status_));
+        break;
       default:
         out.print(toString(failedStep_));
         out.print(ENCODERLESS_FSTR(": "));
@@ -507,8 +517,14 @@ class SelfCalibration {
     }
     // The least-squares line over the moving steps: where it meets zero is the dead-zone edge of
     // the map; stored as two points on the line so the record rebuilds exactly this line.
-    const float zero = -fit_.intercept() / fit_.slope();
-    storeSide(edgePulseUs_, fit_.predict(float(edgePulseUs_)), topPulseUs, fit_.predict(float(topPulseUs)), zero);
+    float zero = -fit_.intercept() / fit_.slope();
+    float edgeRate = fit_.predict(float(edgePulseUs_));
+    const float topRate = fit_.predict(float(topPulseUs));
+    if (edgeRate * topRate < 0.0f) {  // the line meets zero outside the band: start it at the edge
+      edgeRate = 0.0f;
+      zero = float(edgePulseUs_);
+    }
+    storeSide(edgePulseUs_, edgeRate, topPulseUs, topRate, zero);
     side_++;
     if (side_ >= 4) {
       motorsDone();
@@ -546,6 +562,18 @@ class SelfCalibration {
       }
       const uint16_t stop = uint16_t((uint32_t(f.stopPulseUs) + b.stopPulseUs) / 2u);
       f.stopPulseUs = b.stopPulseUs = stop;
+      // A rounded foot can put a fitted line's zero past the other side's (a dead band narrower
+      // than the knee): then let each line start at its own dead-zone edge, which always leaves
+      // the band between them.
+      if (!mapFrom(f, b).valid()) {
+        f.deadZoneRateRadS = b.deadZoneRateRadS = 0.0f;
+        if (!mapFrom(f, b).valid()) {
+          failMotor_ = m;
+          failPulseUs_ = f.topPulseUs;
+          fail(Status::NoMotion);
+          return;
+        }
+      }
     }
     rec_->stepsDone |= kStepDeadZone | kStepTop;
     applyMaps();
@@ -587,7 +615,8 @@ class SelfCalibration {
     const float rate = robot_.imu.rateDps();
     fraction_ = stepS() / cfg_.faceTimeoutS;
     settleUs_ = (absOf(err) < cfg_.faceToleranceDeg && absOf(rate) < 5.0f) ? settleUs_ + secondsToUs(dtS) : 0;
-    if (settleUs_ >= 150000u) {
+    // Settled; or, at the time limit, close enough that what follows does not suffer from it.
+    if (settleUs_ >= 150000u || (stepS() > cfg_.faceTimeoutS && absOf(err) < 4.0f)) {
       robot_.motors.stop();
       CalibStep next = afterFace_;
       enter(next, now_);
@@ -607,6 +636,7 @@ class SelfCalibration {
 
   // ---------------------------------------------------------------- D: tuning
   void startTune() {
+    retuned_ = false;
     const float maxRate = robot_.motors.maxYawRateDps();
     if (cfg_.thesisTune) {
       UltimateGainSearchConfig c;
@@ -642,6 +672,16 @@ class SelfCalibration {
     robot_.motors.stop();
     const TuningRule rule = cfg_.thesisTune ? TuningRule::TyreusLuybenPid : cfg_.rule;
     tuning_ = cfg_.thesisTune ? search_.result(rule) : relay_.result(rule);
+    if (tuning_.status != Status::Ok && !cfg_.thesisTune && !retuned_) {
+      // A relay too weak to get the robot out of its dead band never switches: once more, harder.
+      retuned_ = true;
+      RelayAutotunerConfig c;
+      c.relayRateDps = 0.8f * robot_.motors.maxYawRateDps();
+      c.hysteresisDeg = cfg_.relayHysteresisDeg;
+      relay_ = RelayAutotuner(c);
+      relay_.begin(now_, wallHeading_);
+      return;
+    }
     if (tuning_.status != Status::Ok) {
       fail(tuning_.status);
       return;
@@ -746,15 +786,28 @@ class SelfCalibration {
     maxFwdRadS_ = maxFwd;
     for (uint8_t d = 0; d < 2; ++d) rec_->speedPointCount[d] = 0;
     pid_.setGains(tuning_.gains);
+    // Every run must cross the whole stretch: start toward the wall when beyond it, away from it
+    // when near its near end, and from the middle back off first (unmeasured).
+    const float d0 = robot_.ir.distanceCm();
+    const bool far = robot_.ir.status() == Status::OutOfRange ||
+                     (robot_.ir.status() == Status::Ok && d0 > cfg_.farCm + 2.0f);
+    const bool near = robot_.ir.status() == Status::TooClose ||
+                      (robot_.ir.status() == Status::Ok && d0 <= cfg_.nearCm + 5.0f);
+    positioning_ = !cfg_.thesisSpeed && !far && !near;
+    firstToward_ = !near;
     startRun();
   }
 
-  bool runToward() const { return (run_ & 1) != 0; }
+  bool runToward() const {
+    if (cfg_.thesisSpeed) return (run_ & 1) != 0;
+    return !positioning_ && (((run_ & 1) == 0) == firstToward_);
+  }
   float runCommand() const {
     if (cfg_.thesisSpeed) return (run_ & 1) ? maxFwdRadS_ / 3.0f : maxFwdRadS_;
     // away runs take the speeds in order, toward runs start with the fastest (so a robot that
     // starts near the wall backs off slowly first and never drives into it fast twice running)
     const uint8_t n = cfg_.speedCount, k = uint8_t(run_ / 2);
+    if (positioning_) return minOf(cfg_.speedsRadS[n / 2], 0.9f * maxFwdRadS_);
     const float c = cfg_.speedsRadS[runToward() ? (k + n - 1) % n : k];
     return minOf(c, 0.9f * maxFwdRadS_);
   }
@@ -763,9 +816,9 @@ class SelfCalibration {
   void startRun() {
     pid_.reset();
     approach_.reset();
-    approach_.setBinUs(300000u);
+    approach_.setBinUs(200000u);  // a fast run crosses the stretch in ~2 s: still 8+ bins
     approach_.setWindowUs(60000000u);
-    approach_.setMinPoints(6);
+    approach_.setMinPoints(5);
     approach_.setStretch(cfg_.nearCm, cfg_.farCm, runToward() ? WallMotion::Toward : WallMotion::Away);
     markUs_ = 0;
     mark_ = 0.0f;
@@ -802,6 +855,14 @@ class SelfCalibration {
     }
     if (cfg_.thesisSpeed) {
       thesisRun(toward, c, d, valid);
+      return;
+    }
+    if (positioning_) {
+      if ((valid && d > cfg_.farCm + 2.0f) || robot_.ir.status() == Status::OutOfRange) {
+        positioning_ = false;
+        robot_.motors.stop();
+        startPhase(0);
+      }
       return;
     }
     // The first half second is the ramp up: left out of the fit.
@@ -885,7 +946,7 @@ class SelfCalibration {
   float scaleLevelCm_ = 0.0f, target_ = 0.0f, downDeg_ = 0.0f;
   float mid_[2] = {0.0f, 0.0f};
   uint8_t pass_ = 0;
-  bool below_ = false;
+  bool below_ = false, positioning_ = false, firstToward_ = true, retuned_ = false;
   float fraction_ = 0.0f, mark_ = 0.0f, ema_ = 0.0f, wallHeading_ = 0.0f, speedSum_ = 0.0f, maxFwdRadS_ = 0.0f;
   uint16_t pulseUs_ = 0, edgePulseUs_ = 0, failPulseUs_ = 0;
   uint16_t sideEdge_[4] = {0, 0, 0, 0};
@@ -897,7 +958,7 @@ class SelfCalibration {
   TuningResult tuning_ = {Status::NotStarted, 0, 0, 0, 0, 0, TuningRule::TyreusLuybenPid, {0, 0, 0}};
   RelayAutotuner relay_;
   UltimateGainSearch search_;
-  ApproachSpeed<24> approach_;
+  ApproachSpeed<32> approach_;  // 6.4 s of 200 ms bins: a slow run keeps its last 20 cm
 };
 
 }  // namespace encoderless
