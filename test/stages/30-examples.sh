@@ -38,6 +38,14 @@ build_one() {
 export -f build_one
 export ROOT B
 
+# An example may name the boards it supports in a line "// boards: mega" of its .ino; on the other
+# boards it must refuse with an #error that says why (checked below), not overflow or miscompile.
+boards_of() {
+  local b
+  b="$(sed -n 's|^// boards: *||p' "$ROOT/examples/$1/$1.ino" | head -1)"
+  echo "${b:-$BOARDS}"
+}
+
 # The first example for each board goes first (the two boards in parallel), so that the core cache
 # of a board is filled by one build before others read it.
 for board in $BOARDS; do echo "${examples[0]} $board"; done | xargs -P "$JOBS" -n 2 bash -c 'build_one "$@"' _
@@ -68,6 +76,15 @@ for name in "${examples[@]}"; do
     rc="$(cat "$base.rc" 2>/dev/null || echo 1)"
     flash="$(sed -n 's/^flash_bytes=//p' "$base.out" 2>/dev/null)"
     ram="$(sed -n 's/^ram_bytes=//p' "$base.out" 2>/dev/null)"
+    if ! echo " $(boards_of "$name") " | grep -q " $board "; then
+      why="$(grep -ohE '#error[^"]*"[^"]*"|error: #error [^\n]*' "$base/build.log" 2>/dev/null | head -1)"
+      if [ "$rc" != 0 ] && [ -n "$why" ]; then
+        echo "RESULT PASS example:$name@$board refuses with a clear error: ${why#*#error }"
+      else
+        echo "RESULT FAIL example:$name@$board: not a supported board, but it did not stop with an #error saying so"
+      fi
+      continue
+    fi
     case "$rc" in
       0) echo "RESULT PASS example:$name@$board" ;;
       2) sed 's/^/    /' "$base.err"
