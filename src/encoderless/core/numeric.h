@@ -29,6 +29,10 @@ constexpr T absOf(T v) {
   return v < T(0) ? -v : v;
 }
 
+/// |v| for float by clearing the sign bit (one instruction on AVR; the comparison above is a
+/// library call there). Unlike it, gives +0 for -0 and a positive NaN for a negative one.
+constexpr float absOf(float v) { return __builtin_fabsf(v); }
+
 /// -1, 0 or +1.
 template <typename T>
 constexpr int signOf(T v) {
