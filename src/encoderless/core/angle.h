@@ -16,6 +16,9 @@ constexpr float degToRad(float deg) { return deg * kRadPerDeg; }
 constexpr float radToDeg(float rad) { return rad * kDegPerRad; }
 
 /// deg wrapped to (-180, 180]; +180 stays +180 and -180 becomes +180.
+#if defined(__AVR__)
+__attribute__((noinline))
+#endif
 inline float wrapDeg180(float deg) {
   float w = fmodf(deg, 360.0f);  // (-360, 360)
   if (w > 180.0f) w -= 360.0f;

@@ -10,7 +10,11 @@ namespace encoderless {
 /// Microseconds from `then` to `now`, correct across the uint32_t wrap.
 constexpr uint32_t elapsedUs(uint32_t now, uint32_t then) { return uint32_t(now - then); }
 
-/// Seconds from `then` to `now` as float.
+/// Seconds from `then` to `now` as float. (Out of line on AVR: a conversion and a multiplication
+/// are ~30 bytes at every call.)
+#if defined(__AVR__)
+__attribute__((noinline))
+#endif
 constexpr float elapsedS(uint32_t now, uint32_t then) { return float(uint32_t(now - then)) * 1e-6f; }
 
 /// True once `now` has reached or passed `deadline` (valid while they are < 35 min apart).
