@@ -24,6 +24,19 @@ constexpr T maxOf(T a, T b) {
   return a < b ? b : a;
 }
 
+// Float versions, out of line on AVR, where each comparison is a library call plus moves:
+// ~30-50 bytes at every use inlined.
+#if defined(__AVR__)
+#define ENCODERLESS_AVR_NOINLINE __attribute__((noinline))
+#else
+#define ENCODERLESS_AVR_NOINLINE
+#endif
+ENCODERLESS_AVR_NOINLINE constexpr float clamp(float v, float lo, float hi) {
+  return v < lo ? lo : (hi < v ? hi : v);
+}
+ENCODERLESS_AVR_NOINLINE constexpr float minOf(float a, float b) { return b < a ? b : a; }
+ENCODERLESS_AVR_NOINLINE constexpr float maxOf(float a, float b) { return a < b ? b : a; }
+
 template <typename T>
 constexpr T absOf(T v) {
   return v < T(0) ? -v : v;
