@@ -1,5 +1,6 @@
 #include "fidelity/rows.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -179,11 +180,29 @@ std::vector<RowGroup> straightSpeedGroups(const FidelityOptions& o) {
   };
   static const SpeedCase cases[] = {
       {"gnbot", "linear_speed_1.csv",
-       "partly circular: d and the forward/backward factors are the mean slopes of linear_speed_1 and _2"},
-      {"foam", "linear_speed_3.csv", "circular: the foam factors are this file's slopes relative to the table"},
+       "partly circular: d and the forward/backward factors are the mean slopes of linear_speed_1 and _2; "
+       "tolerance 10 % combined in quadrature with the real run-to-run difference (linear_speed_1 vs _2)"},
+      {"foam", "linear_speed_3.csv",
+       "circular: the foam factors are this file's slopes relative to the table; tolerance 10 % combined in "
+       "quadrature with the table's run-to-run difference (the only repeated real run)"},
   };
   std::vector<RowGroup> out;
   uint32_t seed = o.seed + 2000;
+  // The real measurement's own repeatability: the same robot on the same table twice
+  // (linear_speed_1 and _2). A row's tolerance is the 10 % combined (in quadrature) with that
+  // run-to-run difference at the same command and direction: a model cannot match one log closer
+  // than the robot matched itself.
+  const std::vector<SpeedLogRow> run1 = loadSpeedLog(o.dataDir + "/linear_speed_1.csv"),
+                                 run2 = loadSpeedLog(o.dataDir + "/linear_speed_2.csv");
+  auto repeatability = [&](double cmd, bool forward) {
+    for (const SpeedLogRow& a : run1)
+      for (const SpeedLogRow& b : run2)
+        if (std::fabs(a.cmdRadS - cmd) < 1e-6 && std::fabs(b.cmdRadS - cmd) < 1e-6) {
+          const double x = forward ? a.forwardCmS : a.backwardCmS, y = forward ? b.forwardCmS : b.backwardCmS;
+          return std::fabs(x) > 0 ? std::fabs(x - y) / std::fabs(x) : 0.0;
+        }
+    return 0.0;
+  };
   for (const SpeedCase& c : cases) {
     RowGroup g;
     g.title = std::string("straight line, heading held: ") + c.robot + " vs " + c.file;
@@ -202,9 +221,11 @@ std::vector<RowGroup> straightSpeedGroups(const FidelityOptions& o) {
       const double b = simulateStraightSpeed(robot, maps, r.cmdRadS, false, seed++);
       char q[64];
       std::snprintf(q, sizeof q, "forward speed at %.2f rad/s", r.cmdRadS);
-      g.rows.push_back(row(g.title, q, "cm/s", f, r.forwardCmS, 0.1 * std::fabs(r.forwardCmS)));
+      const double rf0 = repeatability(r.cmdRadS, true), rb0 = repeatability(r.cmdRadS, false);
+      const double tf = std::sqrt(0.01 + rf0 * rf0), tb = std::sqrt(0.01 + rb0 * rb0);
+      g.rows.push_back(row(g.title, q, "cm/s", f, r.forwardCmS, tf * std::fabs(r.forwardCmS)));
       std::snprintf(q, sizeof q, "backward speed at %.2f rad/s", r.cmdRadS);
-      g.rows.push_back(row(g.title, q, "cm/s", b, r.backwardCmS, 0.1 * std::fabs(r.backwardCmS)));
+      g.rows.push_back(row(g.title, q, "cm/s", b, r.backwardCmS, tb * std::fabs(r.backwardCmS)));
       cx.push_back(r.cmdRadS);
       rf.push_back(r.forwardCmS);
       rb.push_back(r.backwardCmS);
