@@ -13,8 +13,21 @@
 // names its reason and leaves the caller's stored calibration untouched (nothing is saved here).
 // Each step can also run the thesis's way (SelfCalibrationConfig::thesis()), so both can be
 // compared on the same robot.
+//
+// ENCODERLESS_WITH_THESIS_MODE (0 or 1) says whether the thesis-faithful paths are compiled in.
+// Default: 1 on the host (tests, simulator), 0 on AVR, where they cost ~4 KB of flash an Uno does
+// not have; a sketch that wants them on a board defines it as 1 before including Encoderless.h.
+// Without them, a configuration asking for one fails at begin() with InvalidArgument.
 #ifndef ENCODERLESS_CALIB_SELF_CALIBRATION_H
 #define ENCODERLESS_CALIB_SELF_CALIBRATION_H
+
+#ifndef ENCODERLESS_WITH_THESIS_MODE
+#if defined(__AVR__)
+#define ENCODERLESS_WITH_THESIS_MODE 0
+#else
+#define ENCODERLESS_WITH_THESIS_MODE 1
+#endif
+#endif
 
 #include <math.h>
 #include <stdint.h>
@@ -22,7 +35,9 @@
 #include "../control/pid.h"
 #include "../control/relay_autotuner.h"
 #include "../control/tuning_rules.h"
+#if ENCODERLESS_WITH_THESIS_MODE
 #include "../control/ultimate_gain_search.h"
+#endif
 #include "../core/angle.h"
 #include "../core/line_fit.h"
 #include "../core/numeric.h"
@@ -32,6 +47,7 @@
 #include "../motor/servo_map.h"
 #include "../sense/approach_speed.h"
 #include "../sense/sharp_ir_model.h"
+#include "../robot.h"
 #include "calibration_record.h"
 
 namespace encoderless {
@@ -75,7 +91,7 @@ struct SelfCalibrationConfig {
   bool thesisTune = false;    ///< D: Kp /= 1.5 search, Tyreus-Luyben
   bool thesisSpeed = false;   ///< E: four runs at a third of the top speed timing 30 -> 10 cm
 
-  /// Every step the thesis's way.
+  /// Every step the thesis's way (needs ENCODERLESS_WITH_THESIS_MODE).
   static SelfCalibrationConfig thesis() {
     SelfCalibrationConfig c;
     c.thesisGyro = c.thesisMotors = c.thesisTune = c.thesisSpeed = true;
@@ -134,7 +150,7 @@ template <class RobotT>
 class SelfCalibration {
  public:
   explicit SelfCalibration(RobotT& robot, const SelfCalibrationConfig& cfg = SelfCalibrationConfig())
-      : robot_(robot), cfg_(cfg) {}
+      : robot_(robot), cfg_(cfg), fit_() {}
 
   SelfCalibrationConfig& config() { return cfg_; }
 
@@ -152,6 +168,8 @@ class SelfCalibration {
     robot_.motors.stop();
     robot_.imu.setStationary(false);
     enter(CalibStep::WallCheck, nowUs);
+    if (!kThesisCompiled && (cfg_.thesisGyro || cfg_.thesisMotors || cfg_.thesisTune || cfg_.thesisSpeed))
+      fail(Status::InvalidArgument);  // a thesis path was asked for and is not compiled in
   }
 
   /// Advance; call every loop. Also updates the robot's imu and ir. Returns Busy, then Ok or the
@@ -244,6 +262,14 @@ class SelfCalibration {
 
  private:
   // ---------------------------------------------------------------- plumbing
+  static constexpr bool kThesisCompiled = ENCODERLESS_WITH_THESIS_MODE != 0;
+  // The thesis switches as the steps see them: constant false without the thesis mode, so the
+  // compiler leaves those paths out.
+  bool useThesisGyro() const { return kThesisCompiled && cfg_.thesisGyro; }
+  bool useThesisMotors() const { return kThesisCompiled && cfg_.thesisMotors; }
+  bool useThesisTune() const { return kThesisCompiled && cfg_.thesisTune; }
+  bool useThesisSpeed() const { return kThesisCompiled && cfg_.thesisSpeed; }
+
   void enter(CalibStep s, uint32_t nowUs) {
     step_ = s;
     failedStep_ = s;
@@ -264,7 +290,7 @@ class SelfCalibration {
     robot_.motors.stop();
     rec_->calibrationDurationS = elapsedS(now_, startUs_);
     rec_->libraryVersion = kCalibrationLibraryVersion;
-    if (cfg_.thesisGyro && cfg_.thesisMotors && cfg_.thesisTune && cfg_.thesisSpeed) rec_->stepsDone |= kStepThesisMode;
+    if (useThesisGyro() && useThesisMotors() && useThesisTune() && useThesisSpeed()) rec_->stepsDone |= kStepThesisMode;
     step_ = CalibStep::Done;
     status_ = rec_->isPlausible() ? Status::Ok : Status::InvalidArgument;
     if (status_ != Status::Ok) failedStep_ = CalibStep::Done;
@@ -331,7 +357,7 @@ class SelfCalibration {
         return;
       }
       rec_->gyroBiasDps = robot_.imu.biasDps();
-      if (!cfg_.thesisGyro) {
+      if (!useThesisGyro()) {
         gyroDone();
         return;
       }
@@ -373,16 +399,16 @@ class SelfCalibration {
   void startSide() {
     stopMotors();
     startPhase(0);  // spin down
-    fit_.reset();
+    if (!useThesisMotors()) fit_ = LineFit();  // the thesis keeps its edges in the same place
     edgeFound_ = false;
     moving_ = 0;
-    const uint16_t start = cfg_.thesisMotors ? cfg_.thesisStartPulseUs : cfg_.startPulseUs;
+    const uint16_t start = useThesisMotors() ? cfg_.thesisStartPulseUs : cfg_.startPulseUs;
     pulseUs_ = start;
     if (step_ != CalibStep::TopSpeed) step_ = CalibStep::DeadZone;
   }
 
   void motors() {
-    if (cfg_.thesisMotors) {
+    if (useThesisMotors()) {
       thesisMotors();
       return;
     }
@@ -455,8 +481,8 @@ class SelfCalibration {
       mark_ = yaw();
       markUs_ = now_;
       if (absOf(rateRadS) >= cfg_.thesisMotionRadS) {
-        sideEdge_[side_] = pulseUs_;
-        sideEdgeRate_[side_] = rateRadS;
+        edges_.pulseUs[side_] = pulseUs_;
+        edges_.rateRadS[side_] = rateRadS;
         if (++side_ < 4) {
           startSide();
           return;
@@ -495,14 +521,14 @@ class SelfCalibration {
     }
     if (phase_ != 2 || elapsedS(now_, markUs_) < 0.5f) return;
     const float topRate = degToRad(yaw() - mark_) / elapsedS(now_, markUs_);
-    const ServoDirection d = ServoMap::lineThrough(sideEdge_[side_], sideEdgeRate_[side_], top, topRate);
+    const ServoDirection d = ServoMap::lineThrough(edges_.pulseUs[side_], edges_.rateRadS[side_], top, topRate);
     if (!d.valid()) {
       failMotor_ = sideMotor();
       failPulseUs_ = top;
       fail(Status::NoMotion);
       return;
     }
-    storeSide(sideEdge_[side_], sideEdgeRate_[side_], top, topRate, d.zeroPulseUs);
+    storeSide(edges_.pulseUs[side_], edges_.rateRadS[side_], top, topRate, d.zeroPulseUs);
     stopMotors();
     startPhase(0);
     if (++side_ >= 4) motorsDone();
@@ -588,14 +614,7 @@ class SelfCalibration {
     robot_.motors.setMaps(l, r);
   }
 
-  static ServoMap mapFrom(const ServoSideCalib& a, const ServoSideCalib& b) {
-    const ServoDirection da = ServoMap::lineThrough(a.deadZonePulseUs, a.deadZoneRateRadS, a.topPulseUs, a.topRateRadS);
-    const ServoDirection db = ServoMap::lineThrough(b.deadZonePulseUs, b.deadZoneRateRadS, b.topPulseUs, b.topRateRadS);
-    ServoMap m;
-    if (da.topRateRadS > 0.0f) m.set(da, db);
-    else m.set(db, da);
-    return m;
-  }
+  static ServoMap mapFrom(const ServoSideCalib& a, const ServoSideCalib& b) { return servoMapFromCalibration(a, b); }
 
   // ---------------------------------------------------------------- facing the wall
   void faceThen(CalibStep next, const PidGains& g) {
@@ -638,12 +657,14 @@ class SelfCalibration {
   void startTune() {
     retuned_ = false;
     const float maxRate = robot_.motors.maxYawRateDps();
-    if (cfg_.thesisTune) {
+    if (useThesisTune()) {
+#if ENCODERLESS_WITH_THESIS_MODE
       UltimateGainSearchConfig c;
       c.maxRateDps = maxRate;
       c.refineSteps = 0;  // the thesis stops at the first gain that does not oscillate
       search_ = UltimateGainSearch(c);
       search_.begin(now_, yaw());
+#endif
     } else {
       RelayAutotunerConfig c;
       c.relayRateDps = cfg_.relayFraction * maxRate;
@@ -656,10 +677,15 @@ class SelfCalibration {
   void tune() {
     float cmd;
     bool done;
-    if (cfg_.thesisTune) {
+    if (useThesisTune()) {
+#if ENCODERLESS_WITH_THESIS_MODE
       cmd = search_.update(now_, yaw());
       done = search_.isDone();
       fraction_ = stepS() / 20.0f;
+#else
+      cmd = 0.0f;
+      done = true;
+#endif
     } else {
       cmd = relay_.update(now_, yaw());
       done = relay_.isDone();
@@ -670,9 +696,13 @@ class SelfCalibration {
       return;
     }
     robot_.motors.stop();
-    const TuningRule rule = cfg_.thesisTune ? TuningRule::TyreusLuybenPid : cfg_.rule;
-    tuning_ = cfg_.thesisTune ? search_.result(rule) : relay_.result(rule);
-    if (tuning_.status != Status::Ok && !cfg_.thesisTune && !retuned_) {
+    const TuningRule rule = useThesisTune() ? TuningRule::TyreusLuybenPid : cfg_.rule;
+#if ENCODERLESS_WITH_THESIS_MODE
+    tuning_ = useThesisTune() ? search_.result(rule) : relay_.result(rule);
+#else
+    tuning_ = relay_.result(rule);
+#endif
+    if (tuning_.status != Status::Ok && !useThesisTune() && !retuned_) {
       // A relay too weak to get the robot out of its dead band never switches: once more, harder.
       retuned_ = true;
       RelayAutotunerConfig c;
@@ -693,8 +723,8 @@ class SelfCalibration {
     rec_->pidKd = tuning_.gains.kd;
     rec_->pidRule = uint8_t(rule);
     rec_->stepsDone |= kStepPidTune;
-    if (!cfg_.thesisTune) rec_->stepsDone |= kStepRelayTuner;
-    faceThen(cfg_.gyroScale && !cfg_.thesisGyro ? CalibStep::GyroScale : CalibStep::LinearSpeed, tuning_.gains);
+    if (!useThesisTune()) rec_->stepsDone |= kStepRelayTuner;
+    faceThen(cfg_.gyroScale && !useThesisGyro() ? CalibStep::GyroScale : CalibStep::LinearSpeed, tuning_.gains);
   }
 
   // ---------------------------------------------------------------- gyro scale
@@ -793,17 +823,17 @@ class SelfCalibration {
                      (robot_.ir.status() == Status::Ok && d0 > cfg_.farCm + 2.0f);
     const bool near = robot_.ir.status() == Status::TooClose ||
                       (robot_.ir.status() == Status::Ok && d0 <= cfg_.nearCm + 5.0f);
-    positioning_ = !cfg_.thesisSpeed && !far && !near;
+    positioning_ = !useThesisSpeed() && !far && !near;
     firstToward_ = !near;
     startRun();
   }
 
   bool runToward() const {
-    if (cfg_.thesisSpeed) return (run_ & 1) != 0;
+    if (useThesisSpeed()) return (run_ & 1) != 0;
     return !positioning_ && (((run_ & 1) == 0) == firstToward_);
   }
   float runCommand() const {
-    if (cfg_.thesisSpeed) return (run_ & 1) ? maxFwdRadS_ / 3.0f : maxFwdRadS_;
+    if (useThesisSpeed()) return (run_ & 1) ? maxFwdRadS_ / 3.0f : maxFwdRadS_;
     // away runs take the speeds in order, toward runs start with the fastest (so a robot that
     // starts near the wall backs off slowly first and never drives into it fast twice running)
     const uint8_t n = cfg_.speedCount, k = uint8_t(run_ / 2);
@@ -811,10 +841,11 @@ class SelfCalibration {
     const float c = cfg_.speedsRadS[runToward() ? (k + n - 1) % n : k];
     return minOf(c, 0.9f * maxFwdRadS_);
   }
-  uint8_t runCount() const { return uint8_t(2 * (cfg_.thesisSpeed ? cfg_.thesisRuns : cfg_.speedCount)); }
+  uint8_t runCount() const { return uint8_t(2 * (useThesisSpeed() ? cfg_.thesisRuns : cfg_.speedCount)); }
 
   void startRun() {
     pid_.reset();
+    approach_ = Approach();
     approach_.reset();
     approach_.setBinUs(200000u);  // a fast run crosses the stretch in ~2 s: still 8+ bins
     approach_.setWindowUs(60000000u);
@@ -853,7 +884,7 @@ class SelfCalibration {
       d = cfg_.wallMinCm;
       valid = true;
     }
-    if (cfg_.thesisSpeed) {
+    if (useThesisSpeed()) {
       thesisRun(toward, c, d, valid);
       return;
     }
@@ -924,7 +955,7 @@ class SelfCalibration {
       startPhase(0);
       return;
     }
-    if (cfg_.thesisSpeed) {
+    if (useThesisSpeed()) {
       // One gain for both directions, as the thesis stored it.
       const float k = speedSum_ / float(cfg_.thesisRuns);
       const float c = maxFwdRadS_ / 3.0f;
@@ -949,16 +980,32 @@ class SelfCalibration {
   bool below_ = false, positioning_ = false, firstToward_ = true, retuned_ = false;
   float fraction_ = 0.0f, mark_ = 0.0f, ema_ = 0.0f, wallHeading_ = 0.0f, speedSum_ = 0.0f, maxFwdRadS_ = 0.0f;
   uint16_t pulseUs_ = 0, edgePulseUs_ = 0, failPulseUs_ = 0;
-  uint16_t sideEdge_[4] = {0, 0, 0, 0};
-  float sideEdgeRate_[4] = {0, 0, 0, 0};
   uint8_t phase_ = 0, side_ = 0, moving_ = 0, wallSeen_ = 0, run_ = 0, failMotor_ = 0xFF;
   bool edgeFound_ = false, irFresh_ = false;
-  LineFit fit_;
   Pid pid_;
   TuningResult tuning_ = {Status::NotStarted, 0, 0, 0, 0, 0, TuningRule::TyreusLuybenPid, {0, 0, 0}};
-  RelayAutotuner relay_;
-  UltimateGainSearch search_;
-  ApproachSpeed<32> approach_;  // 6.4 s of 200 ms bins: a slow run keeps its last 20 cm
+  // The working objects of the steps, one step at a time: each is made (assigned a fresh object)
+  // where its step starts, so they share their RAM.
+  struct ThesisEdges {  // B in the thesis's way: each side's dead-zone edge, for C
+    uint16_t pulseUs[4];
+    float rateRadS[4];
+  };
+  union {
+    LineFit fit_;        // B/C
+    ThesisEdges edges_;  // B/C, thesis
+    RelayAutotuner relay_;  // D
+#if ENCODERLESS_WITH_THESIS_MODE
+    UltimateGainSearch search_;  // D, thesis
+#endif
+    ApproachSpeed<32> approach_;  // E: 6.4 s of 200 ms bins: a slow run keeps its last 20 cm
+  };
+  typedef ApproachSpeed<32> Approach;
+  static_assert(__is_trivially_copyable(LineFit) && __is_trivially_copyable(RelayAutotuner) &&
+                    __is_trivially_copyable(Approach),
+                "SelfCalibration starts its union members by assignment");
+#if ENCODERLESS_WITH_THESIS_MODE
+  static_assert(__is_trivially_copyable(UltimateGainSearch), "see above");
+#endif
 };
 
 }  // namespace encoderless
