@@ -102,7 +102,7 @@ struct SelfCalibrationConfig {
   float wallMinCm = 10.0f, wallMaxCm = 60.0f;  // past ~60 cm a wall and no wall read alike
   float wallTimeoutS = 1.5f;
   // A
-  float gyroWindowS = 3.0f;      ///< averaging window at rest, s
+  float gyroWindowS = 2.5f;      ///< averaging window at rest, s
   float gyroTimeoutS = 30.0f;
   float thesisSettleDegPerMin = 0.5f;
   float thesisSettleTimeoutS = 60.0f;
@@ -149,6 +149,9 @@ struct SelfCalibrationConfig {
 template <class RobotT>
 class SelfCalibration {
  public:
+  /// The procedure runs (and drives) at most this often; update() may be called faster.
+  static const uint32_t kControlPeriodUs = 5000;
+
   explicit SelfCalibration(RobotT& robot, const SelfCalibrationConfig& cfg = SelfCalibrationConfig())
       : robot_(robot), cfg_(cfg), fit_() {}
 
@@ -159,6 +162,9 @@ class SelfCalibration {
   void begin(uint32_t nowUs, CalibrationRecord& out) {
     rec_ = &out;
     startUs_ = nowUs;
+    tickUs_ = nowUs - kControlPeriodUs;
+    now_ = nowUs;
+    irPending_ = false;
     status_ = Status::Busy;
     failMotor_ = 0xFF;
     failPulseUs_ = 0;
@@ -177,8 +183,18 @@ class SelfCalibration {
   Status update(uint32_t nowUs) {
     if (status_ != Status::Busy) return status_;
     robot_.imu.update(nowUs);
-    irFresh_ = robot_.ir.update(nowUs);
+    if (robot_.ir.update(nowUs)) {
+      irPending_ = true;
+      // The wall sightings are timed at the reading itself, not at the next control step.
+      if (step_ == CalibStep::GyroScale && phase_ == 1) scaleSighting();
+    }
+    // Control at the gyro's own pace: a sketch loop far faster than the gyro would make the PID's
+    // derivative see a staircase of spikes.
+    if (elapsedUs(nowUs, tickUs_) < kControlPeriodUs) return status_;
+    tickUs_ = nowUs;
     now_ = nowUs;
+    irFresh_ = irPending_;
+    irPending_ = false;
     switch (step_) {
       case CalibStep::WallCheck: wallCheck(); break;
       case CalibStep::Gyro: gyro(); break;
@@ -402,8 +418,17 @@ class SelfCalibration {
     if (!useThesisMotors()) fit_ = LineFit();  // the thesis keeps its edges in the same place
     edgeFound_ = false;
     moving_ = 0;
-    const uint16_t start = useThesisMotors() ? cfg_.thesisStartPulseUs : cfg_.startPulseUs;
-    pulseUs_ = start;
+    if (useThesisMotors()) {
+      pulseUs_ = cfg_.thesisStartPulseUs;
+    } else {
+      // The first side of a motor first makes sure its start pulse stands still (a servo whose
+      // dead band is narrow or off-centre may turn there); the second side reuses that pulse.
+      if ((side_ & 1) == 0) {
+        motorStartUs_ = cfg_.startPulseUs;
+        probe_ = 1;
+      }
+      pulseUs_ = motorStartUs_;
+    }
     if (step_ != CalibStep::TopSpeed) step_ = CalibStep::DeadZone;
   }
 
@@ -430,6 +455,24 @@ class SelfCalibration {
     if (phase_ != 2 || inStep < stepUs) return;
     const float dt = elapsedS(now_, markUs_);
     const float rateRadS = dt > 0.0f ? degToRad(yaw() - mark_) / dt : 0.0f;
+    if (probe_ > 0) {
+      if (absOf(rateRadS) <= cfg_.motionRadS) {  // still: sweep from here
+        probe_ = 0;
+        motorStartUs_ = pulseUs_;
+      } else if (probe_ > 8) {  // turns at every pulse within +-80 us: no dead band to start from
+        failMotor_ = sideMotor();
+        failPulseUs_ = pulseUs_;
+        fail(Status::NoMotion);
+        return;
+      } else {  // try -20, +20, -40, +40 ... us around the configured start
+        const int16_t off = int16_t(20 * ((probe_ + 1) / 2)) * ((probe_ & 1) ? -1 : 1);
+        ++probe_;
+        pulseUs_ = uint16_t(int16_t(cfg_.startPulseUs) + off);
+        stopMotors();
+        startPhase(0);
+        return;
+      }
+    }
     if (absOf(rateRadS) > cfg_.motionRadS) {
       if (++moving_ >= 2 && !edgeFound_) {
         // Two moving steps in a row: the first was the edge.
@@ -447,8 +490,7 @@ class SelfCalibration {
       if (!edgeFound_) fit_.reset();
     }
     const int16_t next = int16_t(pulseUs_) + sideDir() * int16_t(cfg_.stepUs);
-    const uint16_t start = cfg_.startPulseUs;
-    if (absOf(int16_t(next - int16_t(start))) > int16_t(cfg_.maxSweepUs)) {
+    if (absOf(int16_t(next - int16_t(motorStartUs_))) > int16_t(cfg_.maxSweepUs)) {
       if (edgeFound_ && fit_.count() >= 4) {  // a weak servo: its top is where the sweep ends
         sideFitted(pulseUs_);
         return;
@@ -740,13 +782,61 @@ class SelfCalibration {
     }
     scaleLevelCm_ = d + cfg_.scaleBandCm;
     pass_ = 0;
-    below_ = false;
+    belowMask_ = 0;
+    midCount_ = 0;
+    midSum_ = 0.0f;
     mid_[0] = mid_[1] = NAN;
     target_ = wallHeading_ - cfg_.scaleMarginDeg;
     pid_.reset();
     startPhase(0);  // 0: back to the start angle; 1: the measuring turn
     lastUs_ = now_;
     settleUs_ = 0;
+  }
+
+  // Each dip is crossed at kScaleLevels distance levels (d0 + band, + 2 cm, ...); the dip's middle
+  // is the mean of the levels' middles, which averages the ranger's noise down.
+  static const uint8_t kScaleLevels = 4;
+  float scaleLevel(uint8_t k) const { return scaleLevelCm_ + 2.0f * float(k); }
+
+  void scaleSighting() {
+    const float d = robot_.ir.distanceCm();
+    const bool seen = robot_.ir.status() == Status::Ok || robot_.ir.status() == Status::TooClose;
+    const float y = yaw();
+    if (pass_ >= 2 || !seen) {
+      lastSeen_ = false;
+      return;
+    }
+    // The ranger's value changes only every ~38 ms (3.4 deg at 90 deg/s): a level's crossing is
+    // interpolated between the two readings around it, at the angles where each first appeared.
+    if (lastSeen_ && d == lastD_) return;
+    const bool wasSeen = lastSeen_;
+    const float d0 = lastD_, y0 = lastY_;
+    lastSeen_ = true;
+    lastD_ = d;
+    lastY_ = y;
+    if (!wasSeen) return;
+    for (uint8_t k = 0; k < kScaleLevels; ++k) {
+      const float level = scaleLevel(k);
+      if ((d - level) * (d0 - level) > 0.0f || d == d0) continue;
+      const float yc = y0 + (level - d0) * (y - y0) / (d - d0);
+      const uint8_t bit = uint8_t(1u << k);
+      if (d < level) {  // going in
+        belowMask_ |= bit;
+        downDeg_[k] = yc;
+      } else if (belowMask_ & bit) {  // coming out of a dip tens of degrees wide (not a glint)
+        belowMask_ &= uint8_t(~bit);
+        if (yc - downDeg_[k] > 15.0f) {
+          midSum_ += 0.5f * (downDeg_[k] + yc);
+          ++midCount_;
+        }
+      }
+    }
+    // The dip is over once the lowest level is left again: close this sighting.
+    if (d > scaleLevel(kScaleLevels - 1) && midCount_ > 0 && belowMask_ == 0) {
+      mid_[pass_++] = midSum_ / float(midCount_);
+      midSum_ = 0.0f;
+      midCount_ = 0;
+    }
   }
 
   void scale() {
@@ -770,23 +860,12 @@ class SelfCalibration {
       if (settleUs_ > 200000u) {
         startPhase(1);
         target_ = yaw();
-        below_ = false;
+        belowMask_ = 0;
+        midCount_ = 0;
+        midSum_ = 0.0f;
+        lastSeen_ = false;
       }
       return;
-    }
-    if (irFresh_) {
-      const float d = robot_.ir.distanceCm();
-      const bool near = (robot_.ir.status() == Status::Ok || robot_.ir.status() == Status::TooClose) &&
-                        d < scaleLevelCm_;
-      const float y = yaw();
-      if (near != below_ && pass_ < 2) {
-        if (near) {
-          downDeg_ = y;
-        } else if (y - downDeg_ > 15.0f) {  // a real dip (tens of degrees wide), not a glint
-          mid_[pass_++] = 0.5f * (downDeg_ + y);
-        }
-        below_ = near;
-      }
     }
     if (pass_ < 2 && target_ - (wallHeading_ - cfg_.scaleMarginDeg) < span) return;
     robot_.motors.stop();
@@ -974,14 +1053,19 @@ class SelfCalibration {
   Status speedFail_ = Status::Ok;
   CalibStep step_ = CalibStep::Idle, failedStep_ = CalibStep::Idle, afterFace_ = CalibStep::Done;
   uint32_t startUs_ = 0, stepStartUs_ = 0, phaseUs_ = 0, markUs_ = 0, lastUs_ = 0, settleUs_ = 0, now_ = 0;
-  float scaleLevelCm_ = 0.0f, target_ = 0.0f, downDeg_ = 0.0f;
+  float scaleLevelCm_ = 0.0f, target_ = 0.0f, midSum_ = 0.0f;
+  float downDeg_[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+  uint8_t belowMask_ = 0, midCount_ = 0;
   float mid_[2] = {0.0f, 0.0f};
-  uint8_t pass_ = 0;
-  bool below_ = false, positioning_ = false, firstToward_ = true, retuned_ = false;
+  uint8_t pass_ = 0, probe_ = 0;
+  float lastD_ = 0.0f, lastY_ = 0.0f;
+  bool lastSeen_ = false;
+  bool positioning_ = false, firstToward_ = true, retuned_ = false;
   float fraction_ = 0.0f, mark_ = 0.0f, ema_ = 0.0f, wallHeading_ = 0.0f, speedSum_ = 0.0f, maxFwdRadS_ = 0.0f;
-  uint16_t pulseUs_ = 0, edgePulseUs_ = 0, failPulseUs_ = 0;
+  uint16_t pulseUs_ = 0, edgePulseUs_ = 0, failPulseUs_ = 0, motorStartUs_ = 0;
   uint8_t phase_ = 0, side_ = 0, moving_ = 0, wallSeen_ = 0, run_ = 0, failMotor_ = 0xFF;
-  bool edgeFound_ = false, irFresh_ = false;
+  bool edgeFound_ = false, irFresh_ = false, irPending_ = false;
+  uint32_t tickUs_ = 0;
   Pid pid_;
   TuningResult tuning_ = {Status::NotStarted, 0, 0, 0, 0, 0, TuningRule::TyreusLuybenPid, {0, 0, 0}};
   // The working objects of the steps, one step at a time: each is made (assigned a fresh object)
