@@ -22,11 +22,14 @@ namespace encoderless {
 /// The servo map of one motor from its two calibrated sides (the thesis's line from the dead-zone
 /// edge to the top of the linear region, per direction). Invalid map if the sides are unusable.
 inline ServoMap servoMapFromCalibration(const ServoSideCalib& a, const ServoSideCalib& b) {
-  const ServoDirection da = ServoMap::lineThrough(a.deadZonePulseUs, a.deadZoneRateRadS, a.topPulseUs, a.topRateRadS);
-  const ServoDirection db = ServoMap::lineThrough(b.deadZonePulseUs, b.deadZoneRateRadS, b.topPulseUs, b.topRateRadS);
+  ServoDirection d[2];
+  for (uint8_t i = 0; i < 2; ++i) {  // a loop, not two calls: one copy of the line's code on AVR
+    const ServoSideCalib& s = i == 0 ? a : b;
+    d[i] = ServoMap::lineThrough(s.deadZonePulseUs, s.deadZoneRateRadS, s.topPulseUs, s.topRateRadS);
+  }
   ServoMap m;
-  if (da.topRateRadS > 0.0f) m.set(da, db);
-  else m.set(db, da);
+  if (d[0].topRateRadS > 0.0f) m.set(d[0], d[1]);
+  else m.set(d[1], d[0]);
   return m;
 }
 
