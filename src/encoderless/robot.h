@@ -8,6 +8,7 @@
 
 #include <stdint.h>
 
+#include "calib/calibration_maps.h"
 #include "calib/calibration_record.h"
 #include "control/pid.h"
 #include "core/status.h"
@@ -18,29 +19,6 @@
 #include "sense/sharp_ir.h"
 
 namespace encoderless {
-
-/// The servo map of one motor from its two calibrated sides (the thesis's line from the dead-zone
-/// edge to the top of the linear region, per direction). Invalid map if the sides are unusable.
-inline ServoMap servoMapFromCalibration(const ServoSideCalib& a, const ServoSideCalib& b) {
-  ServoDirection d[2];
-  for (uint8_t i = 0; i < 2; ++i) {  // a loop, not two calls: one copy of the line's code on AVR
-    const ServoSideCalib& s = i == 0 ? a : b;
-    d[i] = ServoMap::lineThrough(s.deadZonePulseUs, s.deadZoneRateRadS, s.topPulseUs, s.topRateRadS);
-  }
-  ServoMap m;
-  if (d[0].topRateRadS > 0.0f) m.set(d[0], d[1]);
-  else m.set(d[1], d[0]);
-  return m;
-}
-
-/// The planner's speed model from the calibrated points (forward and backward).
-inline SpeedModel speedModelFromCalibration(const CalibrationRecord& r) {
-  SpeedModel m;
-  for (uint8_t d = 0; d < 2; ++d)
-    for (uint8_t i = 0; i < r.speedPointCount[d] && i < kSpeedPointsMax; ++i)
-      m.addPoint(d == kBackward, r.speed[d][i].commandRadS, r.speed[d][i].speedCmS);
-  return m;
-}
 
 template <class Bus, class LeftServo, class RightServo, class Analog>
 class Robot {

@@ -47,7 +47,7 @@
 #include "../motor/servo_map.h"
 #include "../sense/approach_speed.h"
 #include "../sense/sharp_ir_model.h"
-#include "../robot.h"
+#include "calibration_maps.h"
 #include "calibration_record.h"
 
 namespace encoderless {
@@ -633,9 +633,9 @@ class SelfCalibration {
       // A rounded foot can put a fitted line's zero past the other side's (a dead band narrower
       // than the knee): then let each line start at its own dead-zone edge, which always leaves
       // the band between them.
-      if (!mapFrom(f, b).valid()) {
+      if (!servoMapFromCalibration(f, b).valid()) {
         f.deadZoneRateRadS = b.deadZoneRateRadS = 0.0f;
-        if (!mapFrom(f, b).valid()) {
+        if (!servoMapFromCalibration(f, b).valid()) {
           failMotor_ = m;
           failPulseUs_ = f.topPulseUs;
           fail(Status::NoMotion);
@@ -651,12 +651,10 @@ class SelfCalibration {
 
   void applyMaps() {
     ServoMap l, r;
-    l = mapFrom(rec_->servo[kLeftMotor][kForward], rec_->servo[kLeftMotor][kBackward]);
-    r = mapFrom(rec_->servo[kRightMotor][kForward], rec_->servo[kRightMotor][kBackward]);
+    l = servoMapFromCalibration(rec_->servo[kLeftMotor][kForward], rec_->servo[kLeftMotor][kBackward]);
+    r = servoMapFromCalibration(rec_->servo[kRightMotor][kForward], rec_->servo[kRightMotor][kBackward]);
     robot_.motors.setMaps(l, r);
   }
-
-  static ServoMap mapFrom(const ServoSideCalib& a, const ServoSideCalib& b) { return servoMapFromCalibration(a, b); }
 
   // ---------------------------------------------------------------- facing the wall
   void faceThen(CalibStep next, const PidGains& g) {

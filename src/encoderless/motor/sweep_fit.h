@@ -10,6 +10,7 @@
 
 #include "../core/line_fit.h"
 #include "../core/numeric.h"
+#include "../core/stats.h"
 #include "../core/status.h"
 #include "servo_map.h"
 
@@ -49,16 +50,7 @@ inline float medianAbs(const float* rate, uint16_t from, uint16_t n) {
   float tmp[32];
   if (n > 32) n = 32;
   for (uint16_t i = 0; i < n; ++i) tmp[i] = absOf(rate[from + i]);
-  for (uint16_t i = 1; i < n; ++i) {
-    const float x = tmp[i];
-    uint16_t j = i;
-    while (j > 0 && x < tmp[j - 1]) {
-      tmp[j] = tmp[j - 1];
-      --j;
-    }
-    tmp[j] = x;
-  }
-  return n ? tmp[n / 2] : 0.0f;
+  return n ? medianInPlace(tmp, uint8_t(n)) : 0.0f;
 }
 
 /// Least-squares line over samples [a, b] (inclusive, any order), as a ServoDirection whose top is
