@@ -69,7 +69,7 @@ class CalibrationStore {
 
  public:
   /// base: address of slot A; stride: distance from slot A to slot B (>= slotBytes()).
-  explicit CalibrationStore(Storage& storage, uint16_t base = kCalibrationStoreBase,
+  constexpr explicit CalibrationStore(Storage& storage, uint16_t base = kCalibrationStoreBase,
                             uint16_t stride = kCalibrationSlotStride)
       : storage_(storage), base_(base), stride_(stride) {}
 
