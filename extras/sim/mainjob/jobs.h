@@ -24,7 +24,8 @@ struct JobOptions {
   double wallBounceS = 300;
   int population = 0;          ///< > 0: calibrate this many randomised robots
   int jobs = 2;                ///< robots calibrated at once (processes)
-  int member = -1;             ///< >= 0: run only this robot of the population, showing its Serial
+  int member = -1;
+  bool thesisMode = false;     ///< the linked SelfCalibrate was built with SELFCALIBRATE_THESIS=1             ///< >= 0: run only this robot of the population, showing its Serial
 };
 
 /// metric,value rows in order.

@@ -2,9 +2,12 @@
 #include "jobs.h"
 
 int main(int argc, char** argv) {
-  const mainjob::JobOptions o = mainjob::parseJobOptions(
+  mainjob::JobOptions o = mainjob::parseJobOptions(
       argc, argv,
       "usage: main_job [--robot FILE] [--seed N] [--out DIR] [--eeprom FILE] [--start-cm D] [--start-angle DEG]\n"
       "                [--calibrate-only] [--drift-cycles N] [--wall-bounce-s S] [--population N [--jobs J]] [--echo]\n");
+#if defined(SELFCALIBRATE_THESIS) && SELFCALIBRATE_THESIS
+  o.thesisMode = true;
+#endif
   return o.population > 0 ? mainjob::populationJob(o) : mainjob::selfCalibrationJob(o);
 }

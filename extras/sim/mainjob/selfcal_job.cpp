@@ -18,10 +18,6 @@
 #include "session.h"
 #include "svg_plot.h"
 
-#ifndef SELFCALIBRATE_THESIS
-#define SELFCALIBRATE_THESIS 0
-#endif
-
 namespace mainjob {
 
 namespace {
@@ -96,7 +92,7 @@ int selfCalibrationJob(const JobOptions& o) {
     p.headingRad = o.startAngleDeg * M_PI / 180.0;
     s.world().setPose(p);
   }
-  const char* mode = SELFCALIBRATE_THESIS ? "thesis" : "default";
+  const char* mode = o.thesisMode ? "thesis" : "default";
   fprintf(stderr, "[main job] robot %s, %s calibration, seed %u, wall %.0f cm ahead\n", cfg.name.c_str(), mode,
           o.seed, o.startCm);
 

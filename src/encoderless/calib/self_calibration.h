@@ -129,7 +129,7 @@ struct SelfCalibrationConfig {
   float faceTimeoutS = 6.0f;
   // gyro scale (default mode only; the thesis did not calibrate it)
   bool gyroScale = true;
-  float scaleTurnDps = 90.0f;     ///< rate of the measuring turn, deg/s
+  float scaleTurnDps = 100.0f;    ///< rate of the measuring turn, deg/s
   float scaleMarginDeg = 60.0f;   ///< the turn starts this far before the wall's normal
   float scaleBandCm = 4.0f;       ///< the wall is "seen" closer than the facing distance + this
   // E, default
@@ -137,7 +137,7 @@ struct SelfCalibrationConfig {
   /// toward the wall and once away: the speed model interpolates between them.
   float speedsRadS[3] = {0.35f, 0.65f, 1.0f};
   uint8_t speedCount = 3;         ///< 2..3
-  float nearCm = 15.0f, farCm = 36.0f;  ///< the stretch the IR regression uses
+  float nearCm = 16.0f, farCm = 35.0f;  ///< the stretch the IR regression uses
   float runTimeoutS = 20.0f;
   // E, thesis
   uint8_t thesisRuns = 4;
@@ -230,7 +230,9 @@ class SelfCalibration {
   float wallHeadingDeg() const { return wallHeading_; }
   /// Gyro-scale step: wall sightings found (2 = measured) and the gyro angle between them (deg).
   uint8_t scaleSightings() const { return pass_; }
-  float scaleMeasuredDeg() const { return pass_ == 2 ? mid_[1] - mid_[0] : NAN; }
+  float scaleMeasuredDeg() const {
+    return pass_ == kScaleSightings ? (mid_[kScaleSightings - 1] - mid_[0]) / float(kScaleSightings - 1) : NAN;
+  }
   /// Ku/Tu of step D (status Ok when it succeeded).
   const TuningResult& tuning() const { return tuning_; }
 
@@ -783,7 +785,7 @@ class SelfCalibration {
     belowMask_ = 0;
     midCount_ = 0;
     midSum_ = 0.0f;
-    mid_[0] = mid_[1] = NAN;
+    for (uint8_t i = 0; i < kScaleSightings; ++i) mid_[i] = NAN;
     target_ = wallHeading_ - cfg_.scaleMarginDeg;
     pid_.reset();
     startPhase(0);  // 0: back to the start angle; 1: the measuring turn
@@ -794,13 +796,15 @@ class SelfCalibration {
   // Each dip is crossed at kScaleLevels distance levels (d0 + band, + 2 cm, ...); the dip's middle
   // is the mean of the levels' middles, which averages the ranger's noise down.
   static const uint8_t kScaleLevels = 4;
+  /// Sightings of the wall: kScaleSightings - 1 full turns between the first and the last.
+  static const uint8_t kScaleSightings = 3;
   float scaleLevel(uint8_t k) const { return scaleLevelCm_ + 2.0f * float(k); }
 
   void scaleSighting() {
     const float d = robot_.ir.distanceCm();
     const bool seen = robot_.ir.status() == Status::Ok || robot_.ir.status() == Status::TooClose;
     const float y = yaw();
-    if (pass_ >= 2 || !seen) {
+    if (pass_ >= kScaleSightings || !seen) {
       lastSeen_ = false;
       return;
     }
@@ -840,7 +844,7 @@ class SelfCalibration {
   void scale() {
     const float dtS = elapsedS(now_, lastUs_);
     lastUs_ = now_;
-    const float span = 360.0f + 2.0f * cfg_.scaleMarginDeg;
+    const float span = 360.0f * float(kScaleSightings - 1) + 2.0f * cfg_.scaleMarginDeg;
     if (phase_ == 1) {
       target_ += cfg_.scaleTurnDps * dtS;
       fraction_ = (target_ - (wallHeading_ - cfg_.scaleMarginDeg)) / span;
@@ -865,16 +869,16 @@ class SelfCalibration {
       }
       return;
     }
-    if (pass_ < 2 && target_ - (wallHeading_ - cfg_.scaleMarginDeg) < span) return;
+    if (pass_ < kScaleSightings && target_ - (wallHeading_ - cfg_.scaleMarginDeg) < span) return;
     robot_.motors.stop();
-    const float measured = mid_[1] - mid_[0];
+    const float measured = scaleMeasuredDeg();
     // A MEMS gyro's scale is within +-3 %: anything further off is a bad sighting, not the gyro.
-    if (pass_ == 2 && absOf(measured - 360.0f) < 12.0f) {
+    if (pass_ == kScaleSightings && absOf(measured - 360.0f) < 12.0f) {
       const float k = 360.0f / measured;
       rec_->gyroScale *= k;
       robot_.imu.setScaleCorrection(rec_->gyroScale);
       // The normal, in the corrected frame: k times its raw angle from here.
-      wallHeading_ = yaw() + k * (mid_[1] - yaw());
+      wallHeading_ = yaw() + k * (mid_[kScaleSightings - 1] - yaw());
     }  // else: the wall was not seen twice; the scale stays as it was
     faceThen(CalibStep::LinearSpeed, tuning_.gains);
   }
@@ -940,7 +944,7 @@ class SelfCalibration {
     lastUs_ = now_;
     if (phase_ == 0) {  // pause between runs
       robot_.motors.stop();
-      if (phaseS() >= 0.3f) startRun();
+      if (phaseS() >= 0.2f) startRun();
       return;
     }
     if (phaseS() > cfg_.runTimeoutS) {
@@ -1054,7 +1058,7 @@ class SelfCalibration {
   float scaleLevelCm_ = 0.0f, target_ = 0.0f, midSum_ = 0.0f;
   float downDeg_[4] = {0.0f, 0.0f, 0.0f, 0.0f};
   uint8_t belowMask_ = 0, midCount_ = 0;
-  float mid_[2] = {0.0f, 0.0f};
+  float mid_[kScaleSightings] = {};
   uint8_t pass_ = 0, probe_ = 0;
   float lastD_ = 0.0f, lastY_ = 0.0f;
   bool lastSeen_ = false;
