@@ -357,6 +357,11 @@ void AvrHarness::onPinEdge(uint8_t arduinoPin, uint32_t value) {
   if (w->servo) {
     double us = high / cyclesPerUs;
     PulseStats& st = res_.pulses[arduinoPin];
+    if (us < opt_.servoMinUs) {
+      ++st.runts;
+      if (!opt_.pulsesCsv.empty()) res_.pulseLog.push_back({w->riseCycle, arduinoPin, us});
+      return;
+    }
     if (st.count == 0 || us < st.minUs) st.minUs = us;
     if (st.count == 0 || us > st.maxUs) st.maxUs = us;
     ++st.count;
@@ -425,9 +430,12 @@ uint64_t AvrHarness::onTick(uint64_t when) {
   advanceWorld();
   if (opt_.onTick) opt_.onTick(usNow());
   const uint64_t c = avr_->cycle;
-  const uint64_t stopAfter = uint64_t(45000) * (avr_->frequency / 1000000u);  // > 2 frames of 20 ms
   for (auto* w : watches_) {
-    if (w->servo && w->active && c - w->lastFallCycle > stopAfter) {
+    if (!w->servo || !w->active) continue;
+    double periodUs = res_.pulses[w->pin].lastPeriodUs;
+    if (periodUs < 5000 || periodUs > 40000) periodUs = 20000;  // none measured yet, or a restart
+    const uint64_t stopAfter = uint64_t(opt_.servoTimeoutFrames * periodUs * (avr_->frequency / 1e6));
+    if (c - w->riseCycle > stopAfter) {  // riseCycle: the latest rising edge
       w->active = false;
       ++res_.pulses[w->pin].stops;
       board_.servoStop(w->pin);

@@ -29,6 +29,12 @@ struct HarnessOptions {
   std::string until;                // stop after a UART line containing this ("" = no marker)
   std::string eepromFile;           // loaded before the run (if it exists), saved after ("" = none)
   std::vector<uint8_t> servoPins{7, 6};  // Arduino pins whose pulses go to Board::servoWrite
+  // Board::servoStop once no pulse has risen for this many frame periods (the pin's measured
+  // rising-edge period, 20 ms until one is seen): a servo stops driving when its next pulse is
+  // missing, so a little over one frame.
+  double servoTimeoutFrames = 1.1;
+  // Pulses shorter than this are runts (e.g. a pulse cut short by a detach): counted, not sent.
+  double servoMinUs = 500;
   std::vector<uint8_t> inputPins;   // Arduino pins driven from Board::digitalRead every tick
   std::vector<uint8_t> profilePins;  // Arduino pins whose high intervals are timed (cycles)
   std::vector<std::string> profileSymbols;  // functions timed from entry to return (cycles)
@@ -50,6 +56,7 @@ struct PulseStats {
   double lastUs = 0, minUs = 0, maxUs = 0, sumUs = 0;
   double lastPeriodUs = 0;          // rising edge to rising edge
   uint32_t stops = 0;               // times Board::servoStop was called (pulses ceased)
+  uint32_t runts = 0;               // pulses shorter than HarnessOptions::servoMinUs (not sent)
   std::map<long, uint32_t> widthsUs;  // histogram by width rounded to 1 us
 };
 

@@ -29,6 +29,8 @@ void usage() {
       "  --until TEXT            stop after a UART line containing TEXT; exit 3 if it never comes\n"
       "  --eeprom FILE           EEPROM image loaded before and saved after the run\n"
       "  --servo-pins L,R        pins whose pulses drive the servos (default 7,6)\n"
+      "  --servo-timeout-frames F  servoStop when no pulse rose for F frame periods (default 1.1)\n"
+      "  --servo-min-us U        shorter pulses are runts: counted, not sent (default 500)\n"
       "  --input-pins P,...      digital inputs driven from the board (e.g. the button)\n"
       "  --profile-pins P,...    pins whose high intervals are timed in cycles\n"
       "  --profile-symbol NAME   a function timed from entry to return in cycles (repeatable)\n"
@@ -170,6 +172,8 @@ int main(int argc, char** argv) {
     else if (a == "--eeprom") opt.eepromFile = next();
     else if (a == "--servo-pins") opt.servoPins = parsePins(next()), servoPinsGiven = true;
     else if (a == "--input-pins") opt.inputPins = parsePins(next()), inputPinsGiven = true;
+    else if (a == "--servo-timeout-frames") opt.servoTimeoutFrames = atof(next().c_str());
+    else if (a == "--servo-min-us") opt.servoMinUs = atof(next().c_str());
     else if (a == "--button-held") buttonHeldS = atof(next().c_str());
     else if (a == "--button") buttonHeldS = 1e12;
     else if (a == "--wall-cm") wallCm = atof(next().c_str());
@@ -280,8 +284,8 @@ int main(int argc, char** argv) {
   for (const auto& p : r.pulses) {
     const auto& s = p.second;
     if (s.count)
-      fprintf(stderr, "harness: servo pin %u: %u pulses, %.2f..%.2f us (last %.2f), period %.1f us, %u stops\n",
-              p.first, s.count, s.minUs, s.maxUs, s.lastUs, s.lastPeriodUs, s.stops);
+      fprintf(stderr, "harness: servo pin %u: %u pulses, %.2f..%.2f us (last %.2f), period %.1f us, %u stops, %u runts\n",
+              p.first, s.count, s.minUs, s.maxUs, s.lastUs, s.lastPeriodUs, s.stops, s.runts);
     else
       fprintf(stderr, "harness: servo pin %u: no pulses\n", p.first);
   }
@@ -363,7 +367,8 @@ int main(int argc, char** argv) {
         << k << "mean_us=" << (s.count ? s.sumUs / s.count : 0) << "\n"
         << k << "last_us=" << s.lastUs << "\n"
         << k << "period_us=" << s.lastPeriodUs << "\n"
-        << k << "stops=" << s.stops << "\n";
+        << k << "stops=" << s.stops << "\n"
+        << k << "runts=" << s.runts << "\n";
       f << k << "widths=";
       bool first = true;
       for (const auto& w : s.widthsUs) {

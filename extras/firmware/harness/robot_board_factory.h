@@ -20,7 +20,8 @@ struct RobotSetup {
   sim::TruthRecorder truth;
 };
 
-/// Loads the robot file (seed 0 = the file's own seed) and builds its world and board; on failure
+/// Loads the robot file (seed 0 = the file's own seed) and builds its world and board, with the
+/// servo models latching every world step (the firmware's own pulses make the frames); on failure
 /// returns false with the reason in *err.
 bool makeRobot(const std::string& robotFile, uint32_t seed, RobotSetup* out, std::string* err);
 
