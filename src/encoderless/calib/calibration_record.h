@@ -92,10 +92,18 @@ struct CalibrationRecord {
 
   /// Ranges sanity check of every field (finite floats, pulses 500–2500 µs, consistent servo sides,
   /// positive gains, ascending speed points). False if anything is out of range; see problem().
-  bool isPlausible() const { return problem() == nullptr; }
+  bool isPlausible() const { return problemIndex() == kNoProblem; }
 
   /// Name of the first implausible field, or nullptr when the record is plausible.
   FlashStr problem() const;
+
+ private:
+  // problem() as an index into its list of names (kNoProblem: plausible), so that isPlausible()
+  // does not carry the names into a sketch.
+  static constexpr uint8_t kNoProblem = 0xFF;
+  uint8_t problemIndex() const;
+
+ public:
 };
 
 /// Bytes of the record; fixed so the stored layout does not depend on the compiler.
@@ -212,12 +220,16 @@ inline CalibrationRecord CalibrationRecord::defaults() {
 }
 
 inline FlashStr CalibrationRecord::problem() const {
-  // The names problem() returns, by index (packedFlashString).
-  const FlashStr names = ENCODERLESS_FSTR(
+  const uint8_t bad = problemIndex();
+  return bad == kNoProblem ? nullptr : packedFlashString(ENCODERLESS_FSTR(
       "gyroBiasDps\0gyroScale\0servo side\0servo directions on one pulse side\0servo direction signs\0"  // 0-4
       "pidKp\0pidKi\0pidKd\0pidKu\0pidTuS\0pidRule\0"                                                 // 5-10
       "speedPointCount\0speed point\0speed points not ascending\0"                                    // 11-13
-      "irKVoltCm\0irCVolt\0calibrationDurationS");                                                    // 14-16
+      "irKVoltCm\0irCVolt\0calibrationDurationS"),                                                    // 14-16
+      bad);
+}
+
+inline uint8_t CalibrationRecord::problemIndex() const {
   // The float fields with plain ranges, in the order they are checked (a table: on AVR every
   // comparison written out costs ~30 bytes of code).
   static const detail::FieldRange kRanges[]
@@ -237,12 +249,12 @@ inline FlashStr CalibrationRecord::problem() const {
           {offsetof(CalibrationRecord, calibrationDurationS), 0.0f, 3600.0f},
       };
   static_assert(kCalibrationRecordSize <= 255, "FieldRange offsets are one byte");
-  uint8_t bad = 0xFF;  // index into names
+  uint8_t bad = kNoProblem;  // else the index of the name problem() returns
   uint8_t k = detail::firstOutOfRange(*this, kRanges, 0, 2);  // gyro
   if (k < 2) {
     bad = k;
   } else {
-    for (uint8_t m = 0; m < 2 && bad == 0xFF; ++m) {
+    for (uint8_t m = 0; m < 2 && bad == kNoProblem; ++m) {
       const ServoSideCalib& f = servo[m][kForward];
       const ServoSideCalib& b = servo[m][kBackward];
       if (!detail::sideOk(f) || !detail::sideOk(b)) bad = 2;
@@ -253,14 +265,14 @@ inline FlashStr CalibrationRecord::problem() const {
         bad = 4;
     }
   }
-  if (bad == 0xFF) {
+  if (bad == kNoProblem) {
     k = detail::firstOutOfRange(*this, kRanges, 2, 7);  // PID
     if (k < 7) bad = uint8_t(k + 3);
   }
   // A rule this library knows: the last TuningRule value (update when control appends one). Not
   // tuningConstants(), whose table avr-gcc keeps in RAM.
-  if (bad == 0xFF && pidRule > uint8_t(TuningRule::ZieglerNicholsP)) bad = 10;
-  for (uint8_t d = 0; d < 2 && bad == 0xFF; ++d) {
+  if (bad == kNoProblem && pidRule > uint8_t(TuningRule::ZieglerNicholsP)) bad = 10;
+  for (uint8_t d = 0; d < 2 && bad == kNoProblem; ++d) {
     if (speedPointCount[d] < 1 || speedPointCount[d] > kSpeedPointsMax) {
       bad = 11;
       break;
@@ -277,11 +289,11 @@ inline FlashStr CalibrationRecord::problem() const {
       }
     }
   }
-  if (bad == 0xFF) {
+  if (bad == kNoProblem) {
     k = detail::firstOutOfRange(*this, kRanges, 7, 10);  // IR, duration
     if (k < 10) bad = uint8_t(k + 7);
   }
-  return bad == 0xFF ? nullptr : packedFlashString(names, bad);
+  return bad;
 }
 
 }  // namespace encoderless
