@@ -261,6 +261,10 @@ class SelfCalibration {
           out.print(rec_->problem());
           break;
         }
+        if (!kThesisCompiled && (cfg_.thesisGyro || cfg_.thesisMotors || cfg_.thesisTune || cfg_.thesisSpeed)) {
+          out.print(ENCODERLESS_FSTR("thesis mode not compiled in (ENCODERLESS_WITH_THESIS_MODE)"));
+          break;
+        }
         out.print(toString(failedStep_));
         out.print(ENCODERLESS_FSTR(": "));
         out.print(toString(status_));
