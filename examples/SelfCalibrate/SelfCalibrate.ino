@@ -10,7 +10,14 @@
 //   x        stop                      r        recalibrate
 // boards: mega
 #if defined(FLASHEND) && FLASHEND < 0xFFFF
-#error "SelfCalibrate needs a board with 64 KB of flash or more (the GNBot's Mega 2560): calibration, planner and report take about 70 KB; an Uno holds DriveSquare, DriveCircle or WallBounce with a stored calibration"
+#error "SelfCalibrate needs a board with 64 KB of flash or more (the GNBot's Mega 2560): calibration, planner and report take about 62 KB; an Uno holds DriveSquare, DriveCircle or WallBounce with a stored calibration"
+#endif
+// 1: calibrate the thesis's way (for comparisons); set with -DSELFCALIBRATE_THESIS=1 or here.
+#ifndef SELFCALIBRATE_THESIS
+#define SELFCALIBRATE_THESIS 0
+#endif
+#if SELFCALIBRATE_THESIS
+#define ENCODERLESS_WITH_THESIS_MODE 1  // the thesis's steps are left out of AVR builds otherwise
 #endif
 #include <EEPROM.h>
 #include <Servo.h>
@@ -23,9 +30,6 @@ const uint8_t kLeftServoPin = 7, kRightServoPin = 6, kIrPin = A0, kButtonPin = 1
 typedef ArduinoRobot<Servo> MyRobot;
 
 // 1: calibrate the thesis's way (for comparisons); set with -DSELFCALIBRATE_THESIS=1 or here.
-#ifndef SELFCALIBRATE_THESIS
-#define SELFCALIBRATE_THESIS 0
-#endif
 
 MyRobot robot(kLeftServoPin, kRightServoPin, kIrPin);
 EepromStorage eeprom;
@@ -130,9 +134,16 @@ void loop() {
     }
     line[lineLength] = 0;
     if (lineLength > 0) {
-      char* end = nullptr;
-      const long n = strtol(line + 1, &end, 10);
-      command(line[0], int(n), end != line + 1);
+      int n = 0;
+      bool hasNumber = false;
+      for (uint8_t i = 1; i < lineLength; ++i) {
+        if (line[i] >= '0' && line[i] <= '9') {
+          n = 10 * n + (line[i] - '0');
+          hasNumber = true;
+        }
+      }
+      if (strchr(line, '-')) n = -n;
+      command(line[0], n, hasNumber);
     }
     lineLength = 0;
   }
