@@ -33,7 +33,7 @@ struct FidelityOptions {
 std::vector<RowGroup> pivotSweepGroups(const FidelityOptions& o);
 std::vector<RowGroup> irGroups(const FidelityOptions& o);
 std::vector<RowGroup> straightSpeedGroups(const FidelityOptions& o);
-/// The DMP static-drift rows (helper h4's gyroFidelityRows) or a pending group if not built in.
+/// The DMP static-drift rows (fidelity/gyro_rows.h: gyroFidelityRows) or a pending group if not built in.
 std::vector<RowGroup> gyroGroups(const FidelityOptions& o);
 
 }  // namespace sim
