@@ -82,6 +82,7 @@ void setup() {
   if (loaded != Status::Ok || (calibration.stepsDone & kStepsAll) != kStepsAll || digitalRead(kButtonPin) == LOW)
     calibrate();
   robot.apply(calibration);
+  robot.motion.begin(micros(), robot.yawDeg());  // headings from where the robot points now
   printCalibration(Serial, calibration);
   robot.motion.setConfig(PlannerConfig());
   Serial.println(F("ready: s c l t v w x r"));
