@@ -20,6 +20,19 @@ struct FidelityRow {
 
 using FidelityRows = std::vector<FidelityRow>;
 
+/// A row from its parts (tolerance absolute, in unit).
+inline FidelityRow row(const std::string& experiment, const std::string& quantity, const std::string& unit,
+                       double simulated, double measured, double tolerance) {
+  FidelityRow r;
+  r.experiment = experiment;
+  r.quantity = quantity;
+  r.unit = unit;
+  r.simulated = simulated;
+  r.measured = measured;
+  r.tolerance = tolerance;
+  return r;
+}
+
 }  // namespace sim
 
 #endif  // ENCODERLESS_SIM_FIDELITY_ROW_H

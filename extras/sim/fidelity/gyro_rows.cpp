@@ -140,18 +140,6 @@ DriftLog simulate(const DriftLog& real, double enableS, uint32_t seed) {
   return out;
 }
 
-FidelityRow row(const std::string& exp, const std::string& q, const std::string& unit, double sim, double real,
-                double tol) {
-  FidelityRow r;
-  r.experiment = exp;
-  r.quantity = q;
-  r.unit = unit;
-  r.simulated = sim;
-  r.measured = real;
-  r.tolerance = tol;
-  return r;
-}
-
 }  // namespace
 
 FidelityRows gyroFidelityRows(const std::string& dataDir, const std::string& outDir,

@@ -18,18 +18,6 @@
 namespace sim {
 namespace {
 
-FidelityRow row(const std::string& exp, const std::string& q, const std::string& unit, double sim, double real,
-                double tol) {
-  FidelityRow r;
-  r.experiment = exp;
-  r.quantity = q;
-  r.unit = unit;
-  r.simulated = sim;
-  r.measured = real;
-  r.tolerance = tol;
-  return r;
-}
-
 std::string stem(const std::string& file) {
   const size_t dot = file.rfind('.');
   return dot == std::string::npos ? file : file.substr(0, dot);
