@@ -9,7 +9,7 @@
 //   v [cm/s] speed for what follows    w        wall-bounce until x
 //   x        stop                      r        recalibrate
 // boards: mega
-#if defined(FLASHEND) && FLASHEND < 0xFFFF
+#if defined(FLASHEND) && FLASHEND < 0xFFFF && !defined(SELFCALIBRATE_SIZE_PROBE)
 #error "SelfCalibrate needs a board with 64 KB of flash or more (the GNBot's Mega 2560): calibration, planner and report take about 62 KB; an Uno holds DriveSquare, DriveCircle or WallBounce with a stored calibration"
 #endif
 // 1: calibrate the thesis's way (for comparisons); set with -DSELFCALIBRATE_THESIS=1 or here.
