@@ -12,12 +12,20 @@
 #include "../control/pid.h"
 #include "../core/angle.h"
 #include "../core/numeric.h"
-#include "../core/ring_buffer.h"
 #include "../core/status.h"
 #include "../core/timing.h"
 #include "../motor/mixer.h"
 #include "segment.h"
 #include "speed_model.h"
+
+// On AVR the planner is a global object, so specialised copies of its member functions would
+// address every member absolutely (lds/sts, 4 bytes per byte moved); through `this` a member at an
+// offset below 64 costs 2. Hence no clones, and the hot state first.
+#if defined(__AVR__)
+#define ENCODERLESS_PLANNER_NOCLONE __attribute__((noclone))
+#else
+#define ENCODERLESS_PLANNER_NOCLONE
+#endif
 
 namespace encoderless {
 
@@ -49,9 +57,11 @@ struct PlannerConfig {
 template <class Motors>
 class MotionPlanner {
  public:
-  static const uint8_t kQueueSize = 8;  // a square is 8 segments
+  /// Commands held at once. A square is one command (its 8 segments are made as it goes), so a
+  /// short queue holds what a sketch asks for while the robot is busy.
+  static const uint8_t kQueueSize = 3;
 
-  constexpr explicit MotionPlanner(Motors& motors) : motors_(motors), st_() {}
+  constexpr explicit MotionPlanner(Motors& motors) : st_(), motors_(motors), q_() {}
 
   void setSpeedModel(const SpeedModel& m) { speed_ = m; }
   const SpeedModel& speedModel() const { return speed_; }
@@ -71,7 +81,7 @@ class MotionPlanner {
     st_.begun = true;
   }
 
-  // ---- commands: each queues segments and returns at once (QueueFull / InvalidArgument) ----
+  // ---- commands: each queues and returns at once (QueueFull / InvalidArgument) ----
 
   /// Drive `cm` (negative = backward) at `cmPerS` (0: the cruise speed), holding the heading.
   Status straight(float cm, float cmPerS = 0.0f) { return pushPath(SegmentKind::Straight, cm, cmPerS, 0.0f); }
@@ -84,16 +94,9 @@ class MotionPlanner {
   Status circle(float diameterCm, float cmPerS = 0.0f) {
     return arc(kPi * absOf(diameterCm), diameterCm < 0.0f ? -360.0f : 360.0f, cmPerS);
   }
-  /// Four times (straight `sideCm`, turn 90 deg left; negative side: right turns).
+  /// Four times (straight `sideCm`, turn 90 deg left; negative side: right turns). One command.
   Status square(float sideCm, float cmPerS = 0.0f) {
-    if (queue_.size() + 8 > kQueueSize) return Status::QueueFull;
-    const float turnDeg = sideCm < 0.0f ? -90.0f : 90.0f;
-    Status s = Status::Ok;
-    for (uint8_t i = 0; i < 4 && s == Status::Ok; ++i) {
-      s = straight(absOf(sideCm), cmPerS);
-      if (s == Status::Ok) s = turn(turnDeg);
-    }
-    return s;
+    return pushPath(kSquare, absOf(sideCm), cmPerS, sideCm < 0.0f ? -90.0f : 90.0f, 8);
   }
   /// Drive at `cmPerS` (signed) while the heading target turns at `dps`, for `durationS`
   /// seconds, or until stop() when durationS is 0.
@@ -108,8 +111,8 @@ class MotionPlanner {
   /// Stop now: the queue is emptied and the motors stopped. The heading target becomes where the
   /// interrupted segment was aiming (a turn's end, a drive's or arc's heading so far).
   void stop() {
-    if (st_.running) st_.targetDeg = st_.seg.kind == SegmentKind::Turn ? st_.startTarget + st_.seg.headingDeltaDeg : st_.currentTarget;
-    queue_.clear();
+    if (st_.running) st_.targetDeg = st_.currentTarget;
+    count_ = 0;
     st_.running = false;
     st_.carry = false;
     st_.status = Status::Ok;
@@ -120,14 +123,16 @@ class MotionPlanner {
   /// continuous yaw (deg). Returns Busy while moving, Ok when idle, and Timeout or Stalled when a
   /// segment failed (the queue is then emptied, motors stopped, and the status kept until the next
   /// command). Never blocks.
-  Status update(uint32_t nowUs, float yawDeg) {
+  ENCODERLESS_PLANNER_NOCLONE Status update(uint32_t nowUs, float yawDeg) {
     if (!st_.begun) begin(nowUs, yawDeg);
     const float dtS = elapsedS(nowUs, st_.lastUs);
-    if (dtS < cfg_.controlPeriodS) return st_.running || !queue_.empty() ? Status::Busy : st_.status;
+    if (dtS < cfg_.controlPeriodS) return isDone() ? st_.status : Status::Busy;
     st_.lastUs = nowUs;
     if (dtS > 0.0f) {
-      const float raw = angleDiffDeg(yawDeg, st_.lastYaw) / dtS;
-      st_.rateDps += (raw - st_.rateDps) * (dtS / (maxOf(cfg_.rateFilterS, 0.0f) + dtS));
+      // Low-pass of the rate dYaw/dt with time constant tau, one division: the yaw is continuous,
+      // so the plain difference is the rotation.
+      const float dYaw = yawDeg - st_.lastYaw;
+      st_.rateDps += (dYaw - st_.rateDps * dtS) / (maxOf(cfg_.rateFilterS, 0.0f) + dtS);
       // What the wheels were given since the last update moved the robot (ramps included).
       st_.doneCm += absOf(st_.lastSpeedCmS) * dtS;
     }
@@ -137,60 +142,58 @@ class MotionPlanner {
     const float segS = elapsedS(nowUs, st_.segStartUs);
     if (segS > st_.timeoutS) return fail(Status::Timeout);
 
+    const SegmentKind k = st_.seg.kind;
     float v = 0.0f, feedForwardDps = 0.0f;  // path speed (signed, cm/s) and yaw feed-forward
     float pidTarget = st_.currentTarget;
-    switch (st_.seg.kind) {
-      case SegmentKind::Straight:
-      case SegmentKind::Arc: {
-        const float total = absOf(st_.seg.distanceCm);
-        v = rampSpeed(dtS, total - st_.doneCm);
-        // End when the next step would pass the goal by more than it falls short now.
-        if (st_.doneCm + 0.5f * v * dtS >= total) return finish();
-        const float degPerCm = st_.seg.headingDeltaDeg / total;
-        st_.currentTarget = st_.startTarget + degPerCm * st_.doneCm;
-        feedForwardDps = degPerCm * v;
-        if (st_.seg.distanceCm < 0.0f) v = -v;
-        pidTarget = st_.currentTarget;
-        break;
-      }
-      case SegmentKind::Drive: {
-        if (st_.seg.durationS > 0.0f && segS >= st_.seg.durationS) return finish();
-        feedForwardDps = st_.seg.yawRateDps;
-        st_.currentTarget += feedForwardDps * dtS;
-        const float dv = accelCmS2() * dtS;
-        v = st_.speedCmS + clamp(st_.seg.speedCmS - st_.speedCmS, -dv, dv);
-        pidTarget = st_.currentTarget;
-        break;
-      }
-      case SegmentKind::Turn: {
-        // The yaw is continuous, so the rotation still to go is the plain difference: turn(270)
-        // turns 270 deg CCW and turn(360) a full circle, where a wrapped error would take the short
-        // way or see nothing to do. The PID gets a target at most 170 deg ahead.
-        st_.currentTarget = st_.startTarget + st_.seg.headingDeltaDeg;
-        const float togo = st_.currentTarget - yawDeg;
-        const float err = absOf(togo), rate = absOf(st_.rateDps);
-        st_.settleS = (err < cfg_.turnToleranceDeg && rate < cfg_.turnRateToleranceDps) ? st_.settleS + dtS : 0.0f;
-        if (st_.settleS >= cfg_.turnSettleS) return finish();
-        st_.stallS = (err > cfg_.stallErrorDeg && rate < cfg_.stallRateDps) ? st_.stallS + dtS : 0.0f;
-        if (st_.stallS >= cfg_.stallTimeS) return fail(Status::Stalled);
-        pidTarget = yawDeg + clamp(togo, -170.0f, 170.0f);
-        break;
-      }
-      case SegmentKind::Pause:
-        if (segS >= st_.seg.durationS) return finish();
-        return Status::Busy;
-      case SegmentKind::None: return finish();
+    if (k == SegmentKind::Turn) {
+      // The yaw is continuous, so the rotation still to go is the plain difference: turn(270)
+      // turns 270 deg CCW and turn(360) a full circle, where a wrapped error would take the short
+      // way or see nothing to do. The PID gets a target at most 170 deg ahead.
+      const float togo = st_.currentTarget - yawDeg;
+      const float err = absOf(togo), rate = absOf(st_.rateDps);
+      // One timer: settling (near the goal) and stalling (far from it) never count at once.
+      const bool settling = err < cfg_.turnToleranceDeg && rate < cfg_.turnRateToleranceDps;
+      const bool stalling = err > cfg_.stallErrorDeg && rate < cfg_.stallRateDps;
+      if (!(settling || stalling) || settling != st_.holdSettle) st_.holdS = 0.0f;
+      st_.holdSettle = settling;
+      if (settling || stalling) st_.holdS += dtS;
+      if (settling && st_.holdS >= cfg_.turnSettleS) return finish();
+      if (stalling && st_.holdS >= cfg_.stallTimeS) return fail(Status::Stalled);
+      pidTarget = yawDeg + clamp(togo, -170.0f, 170.0f);
+    } else if (k == SegmentKind::Drive || k == SegmentKind::Pause) {
+      // A drive of duration 0 runs until stop(); a pause of 0 ends at once.
+      if (segS >= st_.seg.durationS && (k == SegmentKind::Pause || st_.seg.durationS > 0.0f)) return finish();
+      if (k == SegmentKind::Pause) return Status::Busy;
+      feedForwardDps = st_.seg.yawRateDps;
+      st_.currentTarget += feedForwardDps * dtS;
+      const float dv = accelCmS2() * dtS;
+      v = st_.speedCmS + clamp(st_.seg.speedCmS - st_.speedCmS, -dv, dv);
+      pidTarget = st_.currentTarget;
+    } else {  // Straight, Arc
+      const float total = absOf(st_.seg.distanceCm);
+      v = rampSpeed(dtS, total - st_.doneCm);
+      // End when the next step would pass the goal by more than it falls short now.
+      if (st_.doneCm + 0.5f * v * dtS >= total) return finish();
+      st_.currentTarget = st_.targetDeg + st_.degPerCm * st_.doneCm;
+      feedForwardDps = st_.degPerCm * v;
+      if (st_.seg.distanceCm < 0.0f) v = -v;
+      pidTarget = st_.currentTarget;
     }
     command(v, feedForwardDps, dtS, yawDeg, pidTarget);
     return Status::Busy;
   }
 
   /// Nothing running and nothing queued.
-  bool isDone() const { return !st_.running && queue_.empty(); }
+  bool isDone() const { return !st_.running && count_ == 0; }
   /// Result so far: Busy, Ok, or the failure of the last segment that failed.
   Status status() const { return st_.running ? Status::Busy : st_.status; }
   SegmentKind currentSegment() const { return st_.running ? st_.seg.kind : SegmentKind::None; }
-  uint8_t queued() const { return queue_.size(); }
+  /// Segments still waiting (a queued square counts its 8).
+  uint8_t queued() const {
+    uint8_t n = 0;
+    for (uint8_t i = 0; i < count_; ++i) n = uint8_t(n + q_[(head_ + i) % kQueueSize].left);
+    return n;
+  }
   /// Heading target now (deg, continuous): where the robot should point.
   float targetHeadingDeg() const { return st_.running ? st_.currentTarget : st_.targetDeg; }
   /// Distance covered in the current (or last) distance segment, cm, by the speed model.
@@ -201,30 +204,55 @@ class MotionPlanner {
   float commandedSpeedCmS() const { return st_.lastSpeedCmS; }
 
  private:
+  // A queued square: made into straight, turn, straight, ... as it runs (never a running kind).
+  static constexpr SegmentKind kSquare = SegmentKind::None;
+  struct Entry {
+    Segment seg;
+    uint8_t left;  // segments still to make from it (1, or 8..1 for a square)
+  };
+
   static bool isPath(SegmentKind k) { return k == SegmentKind::Straight || k == SegmentKind::Arc; }
   float accelCmS2() const { return cfg_.accelCmS2 > 0.0f ? cfg_.accelCmS2 : 1e6f; }
 
-  Status pushPath(SegmentKind k, float cm, float cmPerS, float deg) {
+  Status pushPath(SegmentKind k, float cm, float cmPerS, float deg, uint8_t n = 1) {
     const float v = absOf(cmPerS);
-    return push(k, cm, v > 0.0f ? v : cfg_.cruiseSpeedCmS, deg);
+    return push(k, cm, v > 0.0f ? v : cfg_.cruiseSpeedCmS, deg, n);
   }
 
-  Status push(SegmentKind k, float a, float v, float deg) {
+  Status push(SegmentKind k, float a, float v, float deg, uint8_t n = 1) {
     if (!isFiniteF(a + v + deg)) return Status::InvalidArgument;  // a NaN or inf in any of them
-    if (queue_.full()) return Status::QueueFull;
-    if (!st_.running && queue_.empty()) st_.status = Status::Ok;
-    Segment s;
-    s.kind = k;
-    s.distanceCm = a;
-    s.speedCmS = v;
-    s.headingDeltaDeg = deg;
-    queue_.push(s);
+    if (count_ >= kQueueSize) return Status::QueueFull;
+    if (isDone()) st_.status = Status::Ok;
+    Entry& e = q_[(head_ + count_++) % kQueueSize];
+    e.seg.kind = k;
+    e.seg.distanceCm = a;
+    e.seg.speedCmS = v;
+    e.seg.headingDeltaDeg = deg;
+    e.left = n;
     return Status::Ok;
   }
 
-  bool startNext(uint32_t nowUs) {
+  // The next segment to run, made from the oldest command; false when there is none.
+  bool peek(Segment& s) const {
+    if (count_ == 0) return false;
+    const Entry& e = q_[head_];
+    s = e.seg;
+    if (s.kind == kSquare) {  // 8 left: a side first, then a turn, ...
+      const bool turning = e.left & 1;
+      s.kind = turning ? SegmentKind::Turn : SegmentKind::Straight;
+      if (turning) s.distanceCm = s.speedCmS = 0.0f;
+      else s.headingDeltaDeg = 0.0f;
+    }
+    return true;
+  }
+
+  ENCODERLESS_PLANNER_NOCLONE bool startNext(uint32_t nowUs) {
     Segment s;
-    if (!queue_.pop(s)) return false;
+    if (!peek(s)) return false;
+    if (--q_[head_].left == 0) {
+      head_ = uint8_t((head_ + 1) % kQueueSize);
+      --count_;
+    }
     // Rolling on from a distance segment: what was driven past its end belongs to this one.
     st_.doneCm = st_.carry ? st_.doneCm - absOf(st_.seg.distanceCm) : 0.0f;
     st_.carry = false;
@@ -232,31 +260,39 @@ class MotionPlanner {
     st_.running = true;
     st_.status = Status::Busy;
     st_.segStartUs = nowUs;
-    st_.settleS = st_.stallS = 0.0f;
-    st_.startTarget = st_.currentTarget = st_.targetDeg;
+    st_.holdS = 0.0f;
+    const SegmentKind k = s.kind;
+    // A turn aims at its end from the start; a path's target moves along it from targetDeg.
+    st_.currentTarget = st_.targetDeg + (k == SegmentKind::Turn ? s.headingDeltaDeg : 0.0f);
+    const float total = absOf(s.distanceCm);
+    st_.degPerCm = isPath(k) && total > 0.0f ? s.headingDeltaDeg / total : 0.0f;
     const float m = motors_.maxYawRateDps();
     const float limit = cfg_.turnRateLimitDps > 0.0f && cfg_.turnRateLimitDps < m ? cfg_.turnRateLimitDps : m;
     pid_.reset();
     pid_.setOutputLimit(limit);
     // Timeout = factor x the time the segment should take + a margin. A turn's own part is at
     // half the rate limit plus a second to settle; an arc's turning counts the same way.
-    const SegmentKind k = st_.seg.kind;
-    float expectS = st_.seg.durationS;  // Drive, Pause
-    if (k != SegmentKind::Drive && k != SegmentKind::Pause) {
-      const float v = st_.seg.speedCmS;  // 0 for a turn, whose distance is 0 too
-      expectS = absOf(st_.seg.distanceCm) / maxOf(maxOf(v, cfg_.minSpeedCmS), 0.01f) + v / accelCmS2() +
-                absOf(st_.seg.headingDeltaDeg) / maxOf(0.5f * limit, 1.0f) + (k == SegmentKind::Turn ? 1.0f : 0.0f);
+    float expectS = s.durationS;  // Drive, Pause
+    if (k == SegmentKind::Drive) {
+      if (!(expectS > 0.0f)) expectS = 1e37f;  // until stop()
+    } else if (k == SegmentKind::Pause) {
+      halt();
+    } else {
+      const float v = s.speedCmS;  // 0 for a turn, whose distance is 0 too
+      expectS = total / maxOf(maxOf(v, cfg_.minSpeedCmS), 0.01f) + v / accelCmS2() +
+                absOf(s.headingDeltaDeg) / maxOf(0.5f * limit, 1.0f) + (k == SegmentKind::Turn ? 1.0f : 0.0f);
     }
-    if (k == SegmentKind::Pause) halt();
     st_.timeoutS = cfg_.timeoutFactor * expectS + cfg_.timeoutMarginS;
-    if (st_.seg.kind == SegmentKind::Drive && !(st_.seg.durationS > 0.0f)) st_.timeoutS = 3e38f;  // until stop()
     return true;
   }
 
-  // Speed along a ramp in, cruise and ramp out to the end of the remaining distance.
-  float rampSpeed(float dtS, float remainingCm) const {
+  // Speed along a ramp in, cruise and ramp out to the end of the remaining distance. The square
+  // root is only taken on the ramp out.
+  ENCODERLESS_PLANNER_NOCLONE float rampSpeed(float dtS, float remainingCm) const {
     const float a = accelCmS2();
-    float v = minOf(st_.seg.speedCmS, sqrtf(2.0f * a * maxOf(remainingCm, 0.0f)));
+    float v = st_.seg.speedCmS;
+    const float room = 2.0f * a * maxOf(remainingCm, 0.0f);
+    if (v * v > room) v = sqrtf(room);
     v = maxOf(v, minOf(cfg_.minSpeedCmS, st_.seg.speedCmS));
     return minOf(v, absOf(st_.speedCmS) + a * dtS);
   }
@@ -266,7 +302,7 @@ class MotionPlanner {
   // robot moves at the mean of its wheels. While turning, the wheels run at c - y and c + y, and on
   // a curved servo response their mean speed is not the speed at c (5 % off on a 30 cm circle with
   // the GNBot's measured curve), so integrating speedCmS(c) would misjudge every arc.
-  void command(float signedSpeedCmS, float feedForwardDps, float dtS, float yawDeg, float pidTargetDeg) {
+  ENCODERLESS_PLANNER_NOCLONE void command(float signedSpeedCmS, float feedForwardDps, float dtS, float yawDeg, float pidTargetDeg) {
     const float corr = pid_.updateHeading(pidTargetDeg, yawDeg, dtS, st_.lastSaturated);
     const MixResult m = motors_.drive(speed_.commandRadS(signedSpeedCmS), feedForwardDps + corr);
     st_.lastSaturated = m.yawSaturated;
@@ -282,14 +318,16 @@ class MotionPlanner {
     st_.lastSpeedCmS = 0.0f;
   }
 
-  Status finish() {
-    // (A straight's and a pause's heading change is 0; a drive's field holds its turn rate.)
-    st_.targetDeg = st_.seg.kind == SegmentKind::Drive ? st_.currentTarget : st_.startTarget + st_.seg.headingDeltaDeg;
+  ENCODERLESS_PLANNER_NOCLONE Status finish() {
+    // A drive's heading is where it got to (its field holds its turn rate); the others end at
+    // their start plus their change (0 for a straight and a pause).
+    st_.targetDeg = st_.seg.kind == SegmentKind::Drive ? st_.currentTarget : st_.targetDeg + st_.seg.headingDeltaDeg;
     st_.running = false;
-    const bool more = !queue_.empty();
+    Segment next;
+    const bool more = peek(next);
     // Keep rolling into a following distance segment the same way round; otherwise stop.
-    st_.carry = more && isPath(st_.seg.kind) && isPath(queue_.oldest().kind) &&
-             (st_.seg.distanceCm < 0.0f) == (queue_.oldest().distanceCm < 0.0f);
+    st_.carry = more && isPath(st_.seg.kind) && isPath(next.kind) &&
+                (st_.seg.distanceCm < 0.0f) == (next.distanceCm < 0.0f);
     if (!st_.carry) halt();
     st_.status = more ? Status::Busy : Status::Ok;
     return st_.status;
@@ -301,23 +339,25 @@ class MotionPlanner {
     return why;
   }
 
-  Motors& motors_;
-  SpeedModel speed_;
-  Pid pid_;
-  PlannerConfig cfg_;
-  RingBuffer<Segment, kQueueSize> queue_;
   // Everything that changes while running: plain data, so the constructor zeroes it in one go
   // (on AVR, member-by-member initialisation costs 4 bytes of flash per byte of state).
   struct State {
     Segment seg;
     uint32_t lastUs, segStartUs;
-    float timeoutS, settleS, stallS;          // s
-    float targetDeg, startTarget, currentTarget, lastYaw, rateDps;  // deg, deg/s
-    float doneCm, speedCmS, lastSpeedCmS;     // cm, cm/s
+    float timeoutS, holdS;  // s
+    // targetDeg: the heading target when idle, and a running segment's start
+    float targetDeg, currentTarget, lastYaw, rateDps, degPerCm;  // deg, deg/s, deg/cm
+    float doneCm, speedCmS, lastSpeedCmS;                        // cm, cm/s
     Status status;
-    bool running, begun, lastSaturated, carry;
+    bool running, begun, lastSaturated, carry, holdSettle;
   };
   State st_;
+  Motors& motors_;
+  SpeedModel speed_;
+  Pid pid_;
+  PlannerConfig cfg_;
+  Entry q_[kQueueSize];
+  uint8_t head_ = 0, count_ = 0;
 };
 
 }  // namespace encoderless
