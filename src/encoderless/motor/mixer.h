@@ -31,8 +31,8 @@ struct MixResult {
 
 /// Largest yaw rate (deg/s, > 0) both directions of both maps deliver with no forward motion:
 /// each wheel gives half. 0 if a map is invalid. Use it as the heading PID's output limit.
+// (An invalid map's limits are 0, so the results are 0 without a validity test.)
 inline float maxYawRateDps(const ServoMap& left, const ServoMap& right) {
-  if (!left.valid() || !right.valid()) return 0.0f;
   const float pos = minOf(left.maxPositiveRadS(), right.maxPositiveRadS());
   const float neg = minOf(-left.maxNegativeRadS(), -right.maxNegativeRadS());
   return radToDeg(2.0f * minOf(pos, neg));
@@ -41,7 +41,6 @@ inline float maxYawRateDps(const ServoMap& left, const ServoMap& right) {
 /// Largest forward wheel-rate command (rad/s, > 0) both wheels deliver with no turning; 0 if a map
 /// is invalid. Going backward the limit can differ: pass backward = true.
 inline float maxForwardRadS(const ServoMap& left, const ServoMap& right, bool backward = false) {
-  if (!left.valid() || !right.valid()) return 0.0f;
   // forward: left needs omegaL = -c, right omegaR = +c
   return backward ? minOf(left.maxPositiveRadS(), -right.maxNegativeRadS())
                   : minOf(-left.maxNegativeRadS(), right.maxPositiveRadS());
@@ -54,36 +53,28 @@ inline MixResult mixRates(const ServoMap& left, const ServoMap& right, float for
   MixResult m = {0.0f, 0.0f, 0.0f, 0.0f, 1.0f, false, false, false};
   if (!left.valid() || !right.valid()) return m;
   m.valid = true;
-  if (!isFiniteF(forwardRadS)) forwardRadS = 0.0f;
-  if (!isFiniteF(yawRateDps)) yawRateDps = 0.0f;
+  const float c = isFiniteF(forwardRadS) ? forwardRadS : 0.0f;
   const float lp = left.maxPositiveRadS(), ln = left.maxNegativeRadS();
   const float rp = right.maxPositiveRadS(), rn = right.maxNegativeRadS();
 
   // Each wheel's share of the yaw rate, clamped to what both wheels can give.
-  float y = 0.5f * degToRad(yawRateDps);
+  float y = isFiniteF(yawRateDps) ? (0.5f * kRadPerDeg) * yawRateDps : 0.0f;
   const float yHi = minOf(lp, rp), yLo = maxOf(ln, rn);
-  if (y > yHi) {
-    y = yHi;
-    m.yawSaturated = true;
-  } else if (y < yLo) {
-    y = yLo;
-    m.yawSaturated = true;
-  }
+  const float yc = clamp(y, yLo, yHi);
+  m.yawSaturated = yc != y;
+  y = yc;
 
-  // The largest share s of the forward command that still fits: left = y - s*c, right = y + s*c.
-  const float c = forwardRadS;
-  float s = 1.0f;
-  if (c > 0.0f) {
-    s = minOf(s, minOf((y - ln) / c, (rp - y) / c));
-  } else if (c < 0.0f) {
-    s = minOf(s, minOf((lp - y) / -c, (y - rn) / -c));
+  // The largest share s of the forward command c that still fits, left = y - s*c and right =
+  // y + s*c: the wheel that c drives down keeps above its low limit, the other below its high one.
+  // One division, and only when the command is cut.
+  const float a = absOf(c);
+  const float room = c > 0.0f ? minOf(y - ln, rp - y) : minOf(lp - y, y - rn);
+  if (a > room) {
+    m.speedScale = maxOf(room, 0.0f) / a;  // room < 0 cannot happen with y inside; guards rounding
+    m.speedScaled = true;
   }
-  if (s < 0.0f) s = 0.0f;  // cannot happen with y inside the limits; guards rounding
-  if (s < 1.0f) m.speedScaled = true;
-
-  m.speedScale = s;
-  m.forwardRadS = s * c;
-  m.yawRateDps = radToDeg(2.0f * y);
+  m.forwardRadS = m.speedScale * c;
+  m.yawRateDps = (2.0f * kDegPerRad) * y;
   m.leftRadS = y - m.forwardRadS;
   m.rightRadS = y + m.forwardRadS;
   return m;
@@ -112,39 +103,37 @@ class Mixer {
   /// writes both servos at once and returns what was commanded. Blocks on nothing.
   MixResult drive(float forwardRadS, float yawRateDps) {
     last_ = mixRates(lmap_, rmap_, forwardRadS, yawRateDps);
-    apply(left_, lmap_, last_.leftRadS, leftCmd_);
-    apply(right_, rmap_, last_.rightRadS, rightCmd_);
+    write();
     return last_;
   }
 
   /// Drive one wheel alone (the thesis's response-curve experiment): omega in rad/s of robot yaw;
   /// the other servo is stopped. Returns whether the request was clamped.
+  /// (last() then shows that wheel's omega as its contribution.)
   bool driveSingle(bool leftWheel, float omegaRadS) {
     last_ = mixRates(lmap_, rmap_, 0, 0);
-    if (leftWheel) {
-      apply(left_, lmap_, omegaRadS, leftCmd_);
-      apply(right_, rmap_, 0.0f, rightCmd_);
-      return leftCmd_.saturated;
-    }
-    apply(left_, lmap_, 0.0f, leftCmd_);
-    apply(right_, rmap_, omegaRadS, rightCmd_);
-    return rightCmd_.saturated;
+    (leftWheel ? last_.leftRadS : last_.rightRadS) = omegaRadS;
+    write();
+    return (leftWheel ? leftCommand() : rightCommand()).saturated;
   }
 
   /// Stop both servos' pulses.
   void stop() { drive(0.0f, 0.0f); }
 
   const MixResult& last() const { return last_; }
-  /// The last command sent to each servo (pulse, stop, clamped).
-  const ServoCommand& leftCommand() const { return leftCmd_; }
-  const ServoCommand& rightCommand() const { return rightCmd_; }
+  /// The last command sent to each servo (pulse, stop, clamped), from last()'s contributions.
+  ServoCommand leftCommand() const { return lmap_.toPulse(last_.leftRadS); }
+  ServoCommand rightCommand() const { return rmap_.toPulse(last_.rightRadS); }
 
  private:
+  void write() {
+    apply(left_, leftCommand());
+    apply(right_, rightCommand());
+  }
   template <class S>
-  static void apply(S& servo, const ServoMap& map, float omega, ServoCommand& out) {
-    out = map.toPulse(omega);
-    if (out.stop) servo.stop();
-    else servo.writeMicroseconds(out.pulseUs);
+  static void apply(S& servo, const ServoCommand& c) {
+    if (c.stop) servo.stop();
+    else servo.writeMicroseconds(c.pulseUs);
   }
 
   LeftServo& left_;
@@ -152,8 +141,6 @@ class Mixer {
   ServoMap lmap_;
   ServoMap rmap_;
   MixResult last_;
-  ServoCommand leftCmd_ = {1500, true, false};
-  ServoCommand rightCmd_ = {1500, true, false};
 };
 
 }  // namespace encoderless

@@ -27,8 +27,9 @@ struct ServoDirection {
 
   /// True when the line is usable: distinct pulses, a non-zero finite top rate.
   bool valid() const {
-    return isFiniteF(zeroPulseUs) && isFiniteF(topPulseUs) && isFiniteF(topRateRadS) &&
-           absOf(topPulseUs - zeroPulseUs) >= 1.0f && absOf(topRateRadS) > kServoStopRateRadS;
+    // NaN fails the comparisons; an infinity makes the product infinite.
+    const float span = topPulseUs - zeroPulseUs;
+    return absOf(span) >= 1.0f && absOf(topRateRadS) > kServoStopRateRadS && isFiniteF(span * topRateRadS);
   }
   /// Rate change per µs of pulse along the line (rad/s per µs, signed).
   float slopeRadSPerUs() const { return topRateRadS / (topPulseUs - zeroPulseUs); }
@@ -51,18 +52,16 @@ class ServoMap {
   /// the map unchanged) if a line is unusable, the signs are not one positive and one negative, or
   /// the two lines do not lie on opposite sides of a dead band.
   Status set(const ServoDirection& positive, const ServoDirection& negative) {
-    if (!positive.valid() || !negative.valid()) return Status::InvalidArgument;
-    if (!(positive.topRateRadS > 0.0f) || !(negative.topRateRadS < 0.0f)) return Status::InvalidArgument;
-    // Each line must rise away from the dead band, and the bands' outer sides must face away from
-    // each other: the positive line's top lies on the far side of its zero from the negative line.
+    // Each line must rise away from the dead band (spans of opposite signs), and the bands' outer
+    // sides must face away from each other: the positive line's zero lies on its own side.
     const float sp = positive.topPulseUs - positive.zeroPulseUs;
     const float sn = negative.topPulseUs - negative.zeroPulseUs;
-    if ((sp > 0.0f) == (sn > 0.0f)) return Status::InvalidArgument;
-    if (sp > 0.0f ? positive.zeroPulseUs < negative.zeroPulseUs : positive.zeroPulseUs > negative.zeroPulseUs)
+    if (!positive.valid() || !negative.valid() || !(positive.topRateRadS > 0.0f) || !(negative.topRateRadS < 0.0f) ||
+        !(sp * sn < 0.0f) || !((positive.zeroPulseUs - negative.zeroPulseUs) * sp >= 0.0f))
       return Status::InvalidArgument;
     positive_ = positive;
     negative_ = negative;
-    stopPulseUs_ = uint16_t(lroundf(0.5f * (positive.zeroPulseUs + negative.zeroPulseUs)));
+    stopPulseUs_ = uint16_t(0.5f * (positive.zeroPulseUs + negative.zeroPulseUs) + 0.5f);
     return Status::Ok;
   }
 
@@ -71,25 +70,26 @@ class ServoMap {
   /// in rad/s, same sign, |topRate| > |edgeRate|. On bad points the result is not valid().
   static ServoDirection lineThrough(float edgePulseUs, float edgeRateRadS, float topPulseUs, float topRateRadS) {
     ServoDirection d = {0.0f, 0.0f, 0.0f};
-    const float dr = topRateRadS - edgeRateRadS;
-    if (!(edgeRateRadS * topRateRadS >= 0.0f) || !(absOf(topRateRadS) > absOf(edgeRateRadS)) ||
-        !(absOf(topPulseUs - edgePulseUs) >= 1.0f))
-      return d;
-    d.zeroPulseUs = edgePulseUs - edgeRateRadS * (topPulseUs - edgePulseUs) / dr;
+    const float dr = topRateRadS - edgeRateRadS, dp = topPulseUs - edgePulseUs;
+    // Same sign, and the top further from 0 than the edge: top * (top - edge) > 0.
+    if (!(edgeRateRadS * topRateRadS >= 0.0f) || !(topRateRadS * dr > 0.0f) || !(absOf(dp) >= 1.0f)) return d;
+    d.zeroPulseUs = edgePulseUs - edgeRateRadS * dp / dr;
     d.topPulseUs = topPulseUs;
     d.topRateRadS = topRateRadS;
     return d;
   }
 
-  bool valid() const { return positive_.valid() && negative_.valid(); }
+  /// set() is the only way in, and it stores a positive top rate only with two usable lines (an
+  /// empty map holds zeros), so one sign test says it.
+  bool valid() const { return positive_.topRateRadS > 0.0f; }
   const ServoDirection& positive() const { return positive_; }
   const ServoDirection& negative() const { return negative_; }
   /// Middle of the dead band (µs): what to write when pulses must keep going but the wheel must not turn.
   uint16_t stopPulseUs() const { return stopPulseUs_; }
   /// Largest omega this servo delivers inside the linear region (rad/s, > 0; 0 if invalid).
-  float maxPositiveRadS() const { return valid() ? positive_.topRateRadS : 0.0f; }
+  float maxPositiveRadS() const { return positive_.topRateRadS; }
   /// Most negative omega inside the linear region (rad/s, < 0; 0 if invalid).
-  float maxNegativeRadS() const { return valid() ? negative_.topRateRadS : 0.0f; }
+  float maxNegativeRadS() const { return negative_.topRateRadS; }
   /// +1 if pulses above the dead band turn the robot CCW, -1 if pulses below do (0 if invalid).
   int8_t sign() const {
     return valid() ? int8_t(positive_.topPulseUs > positive_.zeroPulseUs ? 1 : -1) : int8_t(0);
@@ -106,7 +106,7 @@ class ServoMap {
       f = 1.0f;
       c.saturated = true;
     }
-    c.pulseUs = uint16_t(lroundf(d.zeroPulseUs + f * (d.topPulseUs - d.zeroPulseUs)));
+    c.pulseUs = uint16_t(d.zeroPulseUs + f * (d.topPulseUs - d.zeroPulseUs) + 0.5f);  // pulses are > 0
     c.stop = false;
     return c;
   }
