@@ -3,6 +3,10 @@
 // gain change does not bump the output), is capped, and may only shrink while the output is
 // saturated, either by the PID's own limit or by the output stage (the mixer's yawSaturated).
 // Heading mode wraps the error to (-180, 180] deg and differentiates the wrapped heading change.
+//
+// Size: the state is what the next step needs (no copies of the P term or of a held output: the
+// bumpless hand-over parks the output in the integrator), "no limit" is stored as +inf so every
+// limit test is one comparison, and the derivative filter's time constant is a 0.1 ms count.
 #ifndef ENCODERLESS_CONTROL_PID_H
 #define ENCODERLESS_CONTROL_PID_H
 
@@ -34,29 +38,27 @@ class Pid {
   /// Replace the gains; the integral term is kept, so the output does not jump. Non-finite or
   /// negative gains are refused (returns false, gains unchanged).
   bool setGains(const PidGains& g) {
-    if (!isFiniteF(g.kp) || !isFiniteF(g.ki) || !isFiniteF(g.kd) || g.kp < 0.0f || g.ki < 0.0f || g.kd < 0.0f)
-      return false;
+    if (!gainOk(g.kp) || !gainOk(g.ki) || !gainOk(g.kd)) return false;
     gains_ = g;
     return true;
   }
   const PidGains& gains() const { return gains_; }
 
   /// |output| <= limit (output units). <= 0 or non-finite: no limit.
-  void setOutputLimit(float limit) { outLimit_ = isFiniteF(limit) && limit > 0.0f ? limit : 0.0f; }
-  float outputLimit() const { return outLimit_; }
+  void setOutputLimit(float limit) { outLimit_ = positiveOrInf(limit); }
+  float outputLimit() const { return isFiniteF(outLimit_) ? outLimit_ : 0.0f; }
   /// |integral term| <= limit (output units). <= 0 or non-finite: only the output limit bounds it.
-  void setIntegralLimit(float limit) { iLimit_ = isFiniteF(limit) && limit > 0.0f ? limit : 0.0f; }
-  /// Time constant (s) of the derivative's low-pass; 0 turns it off.
-  void setDerivativeFilter(float timeConstantS) { dTau_ = isFiniteF(timeConstantS) && timeConstantS > 0.0f ? timeConstantS : 0.0f; }
+  void setIntegralLimit(float limit) { iLimit_ = positiveOrInf(limit); }
+  /// Time constant (s, resolution 0.1 ms, at most 6.5 s) of the derivative's low-pass; 0 turns it off.
+  void setDerivativeFilter(float timeConstantS) {
+    const float t = timeConstantS * 1e4f + 0.5f;
+    dTau_ = t >= 1.0f ? (t < 65535.0f ? uint16_t(t) : uint16_t(65535u)) : uint16_t(0);  // NaN: off
+  }
 
   /// Forget everything: integrator 0, no derivative history (the next update has no D term).
   void reset() {
-    integral_ = 0.0f;
-    dTerm_ = 0.0f;
-    pTerm_ = 0.0f;
-    output_ = 0.0f;
-    haveLast_ = false;
-    bumpless_ = false;
+    integral_ = dTerm_ = error_ = 0.0f;
+    flags_ = uint8_t(flags_ & kValid);
   }
 
   /// Reset so that the next update outputs `currentOutput` (the integrator absorbs the
@@ -64,9 +66,8 @@ class Pid {
   void resetBumpless(float currentOutput) {
     reset();
     if (isFiniteF(currentOutput)) {
-      bumpless_ = true;
-      heldOutput_ = currentOutput;
-      output_ = currentOutput;
+      flags_ = uint8_t(flags_ | kBumpless);
+      integral_ = currentOutput;  // held here until the next step (output() reads it)
     }
   }
 
@@ -76,88 +77,105 @@ class Pid {
   /// dt = 0 returns the previous output.
   float update(float setpoint, float measurement, float dtS, bool outputSaturated = false) {
     if (!isFiniteF(setpoint) || !isFiniteF(measurement)) return reject();
-    const float dMeas = haveLast_ ? measurement - last_ : 0.0f;
-    return step(setpoint - measurement, measurement, dMeas, dtS, outputSaturated);
+    return step(setpoint - measurement, measurement, measurement - last_, dtS, outputSaturated);
   }
 
   /// Heading mode (degrees): error = target - heading wrapped to (-180, 180]; the derivative uses
   /// the wrapped change of heading, so wrapped and continuous headings both work.
   float updateHeading(float targetDeg, float headingDeg, float dtS, bool outputSaturated = false) {
     if (!isFiniteF(targetDeg) || !isFiniteF(headingDeg)) return reject();
-    const float dMeas = haveLast_ ? angleDiffDeg(headingDeg, last_) : 0.0f;
-    return step(angleDiffDeg(targetDeg, headingDeg), headingDeg, dMeas, dtS, outputSaturated);
+    return step(angleDiffDeg(targetDeg, headingDeg), headingDeg, angleDiffDeg(headingDeg, last_), dtS,
+                outputSaturated);
   }
 
-  float output() const { return output_; }
+  /// The last output (clamped; 0 after reset(); after resetBumpless(x), x).
+  float output() const { return limitOutput(pTerm() + dTerm_ + integral_); }
   /// Error of the last accepted update (set-point units).
   float error() const { return error_; }
-  float pTerm() const { return pTerm_; }
+  /// kp times the last error (with the current kp).
+  float pTerm() const { return gains_.kp * error_; }
   float iTerm() const { return integral_; }
   float dTerm() const { return dTerm_; }
   /// The last output was clamped by the PID's own limit.
-  bool limited() const { return limited_; }
+  bool limited() const { return (flags_ & kLimited) != 0; }
   /// False if the last call was refused (non-finite input or negative dt).
-  bool lastInputValid() const { return valid_; }
+  bool lastInputValid() const { return (flags_ & kValid) != 0; }
 
  private:
+  enum : uint8_t { kHaveLast = 1, kBumpless = 2, kLimited = 4, kValid = 8 };
+
+  static float positiveOrInf(float v) { return isPositiveFinite(v) ? v : INFINITY; }
+  static bool gainOk(float v) { return bitsOf(v) < 0x7F800000UL || bitsOf(v) == 0x80000000UL; }  // >= 0 (or -0), finite
+
+  // out clamped to the output limit; non-finite gives 0.
+  float limitOutput(float out) const {
+    if (magnitudeBits(out) > bitsOf(outLimit_)) out = __builtin_copysignf(outLimit_, out);
+    return isFiniteF(out) ? out : 0.0f;
+  }
+
   float reject() {
-    valid_ = false;
+    flags_ = uint8_t(flags_ & ~kValid);
     return 0.0f;
   }
 
+  // dMeas: change of the measurement since the last step (meaningless without history). The
+  // limits are positive (or +inf), so every |x| > limit is an integer comparison of the bits.
+  // One exit, and each input used as early as possible: fewer registers live, fewer spills.
   float step(float e, float measurement, float dMeas, float dtS, bool externalSat) {
-    if (!isFiniteF(dtS) || dtS < 0.0f) return reject();
-    valid_ = true;
-    if (dtS == 0.0f) return output_;
-    error_ = e;
-    pTerm_ = gains_.kp * e;
-
-    // Derivative on measurement, zero on the first sample after a reset.
-    float dRaw = haveLast_ ? -gains_.kd * dMeas / dtS : 0.0f;
-    if (dTau_ > 0.0f && haveLast_) dTerm_ += (dRaw - dTerm_) * (dtS / (dTau_ + dtS));
-    else dTerm_ = dRaw;
-    last_ = measurement;
-    haveLast_ = true;
-
-    float i = integral_;
-    if (bumpless_) {
-      i = heldOutput_ - pTerm_ - dTerm_;
-      bumpless_ = false;
+    const uint32_t dtBits = bitsOf(dtS);
+    uint8_t f = uint8_t(flags_ | kValid);
+    float out;
+    if ((dtBits << 1) == 0) {  // +-0: nothing elapsed
+      out = output();
+    } else if (dtBits >= 0x7F800000UL) {  // negative, inf or NaN
+      f = uint8_t(f & ~kValid);
+      out = 0.0f;
     } else {
-      const float grown = i + gains_.ki * e * dtS;
-      const bool ownSat = outLimit_ > 0.0f && absOf(pTerm_ + grown + dTerm_) > outLimit_;
-      // While saturated the integrator may move toward zero but never away from it.
-      if (!((externalSat || ownSat) && absOf(grown) > absOf(i))) i = grown;
-    }
-    const float cap = iLimit_ > 0.0f ? iLimit_ : outLimit_;
-    if (cap > 0.0f) i = clamp(i, -cap, cap);
-    if (isFiniteF(i)) integral_ = i;
+      error_ = e;
+      last_ = measurement;
+      const float grow = gains_.ki * e * dtS;
+      float pd = gains_.kp * e;
+      // Derivative on measurement, zero on the first sample after a reset (and without kd: no division).
+      float d = 0.0f;
+      if ((f & kHaveLast) && magnitudeBits(gains_.kd) != 0) {
+        d = -gains_.kd * dMeas / dtS;
+        if (dTau_ != 0) d = dTerm_ + (d - dTerm_) * (dtS / (float(dTau_) * 1e-4f + dtS));
+      }
+      dTerm_ = d;
+      pd += d;
+      const uint32_t limitBits = bitsOf(outLimit_);
 
-    float out = pTerm_ + integral_ + dTerm_;
-    limited_ = false;
-    if (outLimit_ > 0.0f && absOf(out) > outLimit_) {
-      out = out > 0.0f ? outLimit_ : -outLimit_;
-      limited_ = true;
+      float i = integral_;
+      if (f & kBumpless) {
+        i -= pd;  // integral_ holds the output to continue from
+      } else {
+        const float grown = i + grow;
+        // While saturated the integrator may move toward zero but never away from it.
+        if (!((externalSat || magnitudeBits(pd + grown) > limitBits) && magnitudeBits(grown) > magnitudeBits(i)))
+          i = grown;
+      }
+      const float cap = isFiniteF(iLimit_) ? iLimit_ : outLimit_;
+      if (magnitudeBits(i) > bitsOf(cap)) i = __builtin_copysignf(cap, i);
+      if (isFiniteF(i)) integral_ = i;
+
+      f = uint8_t((f | kHaveLast) & ~(kBumpless | kLimited));
+      out = pd + integral_;
+      if (magnitudeBits(out) > limitBits) f = uint8_t(f | kLimited);
+      out = limitOutput(out);
     }
-    output_ = isFiniteF(out) ? out : 0.0f;
-    return output_;
+    flags_ = f;
+    return out;
   }
 
   PidGains gains_ = {0.0f, 0.0f, 0.0f};
-  float outLimit_ = 0.0f;
-  float iLimit_ = 0.0f;
-  float dTau_ = 0.0f;
+  float outLimit_ = INFINITY;
+  float iLimit_ = INFINITY;
   float integral_ = 0.0f;
-  float pTerm_ = 0.0f;
   float dTerm_ = 0.0f;
   float error_ = 0.0f;
-  float output_ = 0.0f;
   float last_ = 0.0f;
-  float heldOutput_ = 0.0f;
-  bool haveLast_ = false;
-  bool bumpless_ = false;
-  bool limited_ = false;
-  bool valid_ = true;
+  uint16_t dTau_ = 0;  // derivative low-pass time constant, 0.1 ms
+  uint8_t flags_ = kValid;
 };
 
 }  // namespace encoderless

@@ -38,55 +38,65 @@ struct TuningConstants {
   float tdPerTu;
 };
 
-/// The row for a rule (all zero for None or an unknown value). The table lives in flash on AVR
-/// (a switch would become a lookup table in RAM).
-inline TuningConstants tuningConstants(TuningRule rule) {
-  // Rows in enum order from ZieglerNicholsPid (1) to ZieglerNicholsP (9).
-  static const float kRows[9][3]
+namespace detail {
+/// A row in the form the gains need: Kp/Ku, Ki/(Ku/Tu) = (Kp/Ku)/(Ti/Tu), Kd/(Ku*Tu) = (Kp/Ku)*(Td/Tu).
+struct TuningRow {
+  float kp, ki, kd;
+};
+constexpr TuningRow tuningRow(float kpPerKu, float tiPerTu, float tdPerTu) {
+  return TuningRow{kpPerKu, tiPerTu > 0.0f ? kpPerKu / tiPerTu : 0.0f, kpPerKu * tdPerTu};
+}
+
+/// The row of a rule; false (row untouched) for None or an unknown value. The table lives in
+/// flash on AVR (a switch would become a lookup table in RAM).
+inline bool loadTuningRow(TuningRule rule, TuningRow& row) {
+  // Rows in enum order from ZieglerNicholsPid (1) to ZieglerNicholsP (9): Kp/Ku, Ti/Tu, Td/Tu.
+  static const TuningRow kRows[9]
 #if defined(__AVR__)
       PROGMEM
 #endif
       = {
-          {0.6f, 0.5f, 0.125f},                // ZieglerNicholsPid
-          {1.0f / 1.7f, 0.5f, 0.125f},         // ThesisZieglerNichols
-          {1.0f / 2.2f, 2.2f, 1.0f / 6.3f},    // TyreusLuybenPid
-          {1.0f / 3.2f, 2.2f, 0.0f},           // TyreusLuybenPi
-          {0.7f, 0.4f, 0.15f},                 // PessenIntegral
-          {0.33f, 0.5f, 0.33f},                // SomeOvershoot
-          {0.2f, 0.5f, 0.33f},                 // NoOvershoot
-          {0.45f, 1.0f / 1.2f, 0.0f},          // ZieglerNicholsPi
-          {0.5f, 0.0f, 0.0f},                  // ZieglerNicholsP
+          tuningRow(0.6f, 0.5f, 0.125f),                // ZieglerNicholsPid
+          tuningRow(1.0f / 1.7f, 0.5f, 0.125f),         // ThesisZieglerNichols
+          tuningRow(1.0f / 2.2f, 2.2f, 1.0f / 6.3f),    // TyreusLuybenPid
+          tuningRow(1.0f / 3.2f, 2.2f, 0.0f),           // TyreusLuybenPi
+          tuningRow(0.7f, 0.4f, 0.15f),                 // PessenIntegral
+          tuningRow(0.33f, 0.5f, 0.33f),                // SomeOvershoot
+          tuningRow(0.2f, 0.5f, 0.33f),                 // NoOvershoot
+          tuningRow(0.45f, 1.0f / 1.2f, 0.0f),          // ZieglerNicholsPi
+          tuningRow(0.5f, 0.0f, 0.0f),                  // ZieglerNicholsP
       };
-  TuningConstants c = {0.0f, 0.0f, 0.0f};
-  const uint8_t i = uint8_t(rule);
-  if (i == 0 || i > 9) return c;
-  float row[3];
+  const uint8_t i = uint8_t(uint8_t(rule) - 1u);
+  if (i >= 9) return false;
 #if defined(__AVR__)
-  memcpy_P(row, kRows[i - 1], sizeof row);
+  memcpy_P(&row, &kRows[i], sizeof row);
 #else
-  memcpy(row, kRows[i - 1], sizeof row);
+  row = kRows[i];
 #endif
-  c.kpPerKu = row[0];
-  c.tiPerTu = row[1];
-  c.tdPerTu = row[2];
+  return true;
+}
+}  // namespace detail
+
+/// The textbook row for a rule (all zero for None or an unknown value).
+inline TuningConstants tuningConstants(TuningRule rule) {
+  TuningConstants c = {0.0f, 0.0f, 0.0f};
+  detail::TuningRow row;
+  if (detail::loadTuningRow(rule, row)) {
+    c.kpPerKu = row.kp;
+    c.tiPerTu = row.ki > 0.0f ? row.kp / row.ki : 0.0f;
+    c.tdPerTu = row.kd / row.kp;
+  }
   return c;
 }
 
 /// Readable rule name (flash on AVR).
 inline FlashStr toString(TuningRule rule) {
-  switch (rule) {
-    case TuningRule::None: return ENCODERLESS_FSTR("none");
-    case TuningRule::ZieglerNicholsPid: return ENCODERLESS_FSTR("Ziegler-Nichols PID");
-    case TuningRule::ThesisZieglerNichols: return ENCODERLESS_FSTR("Ziegler-Nichols (thesis row)");
-    case TuningRule::TyreusLuybenPid: return ENCODERLESS_FSTR("Tyreus-Luyben PID");
-    case TuningRule::TyreusLuybenPi: return ENCODERLESS_FSTR("Tyreus-Luyben PI");
-    case TuningRule::PessenIntegral: return ENCODERLESS_FSTR("Pessen integral");
-    case TuningRule::SomeOvershoot: return ENCODERLESS_FSTR("some overshoot");
-    case TuningRule::NoOvershoot: return ENCODERLESS_FSTR("no overshoot");
-    case TuningRule::ZieglerNicholsPi: return ENCODERLESS_FSTR("Ziegler-Nichols PI");
-    case TuningRule::ZieglerNicholsP: return ENCODERLESS_FSTR("Ziegler-Nichols P");
-  }
-  return ENCODERLESS_FSTR("unknown");
+  // In enum order; a switch of returns would become a table of pointers in RAM on AVR.
+  const uint8_t i = uint8_t(rule);
+  const FlashStr name = i > uint8_t(TuningRule::ZieglerNicholsP) ? nullptr : packedFlashString(ENCODERLESS_FSTR(
+      "none\0Ziegler-Nichols PID\0Ziegler-Nichols (thesis row)\0Tyreus-Luyben PID\0Tyreus-Luyben PI\0"
+      "Pessen integral\0some overshoot\0no overshoot\0Ziegler-Nichols PI\0Ziegler-Nichols P"), i);
+  return name != nullptr ? name : ENCODERLESS_FSTR("unknown");
 }
 
 /// PID gains for a rule: kp = c.kpPerKu*Ku, ki = kp/Ti (per second), kd = kp*Td (seconds).
@@ -94,14 +104,12 @@ inline FlashStr toString(TuningRule rule) {
 /// Non-positive or non-finite inputs give all-zero gains.
 inline PidGains gainsFor(TuningRule rule, float ultimateGain, float ultimatePeriodS) {
   PidGains g = {0.0f, 0.0f, 0.0f};
-  if (!isFiniteF(ultimateGain) || !isFiniteF(ultimatePeriodS) || !(ultimateGain > 0.0f) ||
-      !(ultimatePeriodS > 0.0f))
+  detail::TuningRow row;
+  if (!isPositiveFinite(ultimateGain) || !isPositiveFinite(ultimatePeriodS) || !detail::loadTuningRow(rule, row))
     return g;
-  const TuningConstants c = tuningConstants(rule);
-  g.kp = c.kpPerKu * ultimateGain;
-  const float ti = c.tiPerTu * ultimatePeriodS;
-  g.ki = ti > 0.0f ? g.kp / ti : 0.0f;
-  g.kd = g.kp * c.tdPerTu * ultimatePeriodS;
+  g.kp = row.kp * ultimateGain;
+  g.ki = row.ki * (ultimateGain / ultimatePeriodS);
+  g.kd = row.kd * (ultimateGain * ultimatePeriodS);
   return g;
 }
 
@@ -120,7 +128,7 @@ struct TuningResult {
 /// Fill rule and gains of a result from its Ku and Tu (leaves gains zero unless status is Ok).
 inline void applyRule(TuningResult& r, TuningRule rule) {
   r.rule = rule;
-  r.gains = r.status == Status::Ok ? gainsFor(rule, r.ultimateGain, r.ultimatePeriodS) : PidGains{0.0f, 0.0f, 0.0f};
+  r.gains = gainsFor(r.status == Status::Ok ? rule : TuningRule::None, r.ultimateGain, r.ultimatePeriodS);
 }
 
 }  // namespace encoderless

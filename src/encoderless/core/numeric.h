@@ -31,6 +31,9 @@ constexpr T maxOf(T a, T b) {
 #else
 #define ENCODERLESS_AVR_NOINLINE
 #endif
+// For helpers of a few instructions, which a call would only make bigger (and which must stay
+// inlined in a -fno-inline build too, or its size attribution is misleading).
+#define ENCODERLESS_ALWAYS_INLINE __attribute__((always_inline))
 ENCODERLESS_AVR_NOINLINE constexpr float clamp(float v, float lo, float hi) {
   return v < lo ? lo : (hi < v ? hi : v);
 }
@@ -44,7 +47,7 @@ constexpr T absOf(T v) {
 
 /// |v| for float by clearing the sign bit (one instruction on AVR; the comparison above is a
 /// library call there). Unlike it, gives +0 for -0 and a positive NaN for a negative one.
-constexpr float absOf(float v) { return __builtin_fabsf(v); }
+ENCODERLESS_ALWAYS_INLINE constexpr float absOf(float v) { return __builtin_fabsf(v); }
 
 /// -1, 0 or +1.
 template <typename T>
@@ -52,17 +55,26 @@ constexpr int signOf(T v) {
   return (T(0) < v) - (v < T(0));
 }
 
-/// False for NaN and +-inf. A test of the exponent bits (all ones only for NaN and inf): on AVR
-/// isnan() and isinf() are two library calls. Not inlined there: one call is smaller than the test.
-#if defined(__AVR__)
-__attribute__((noinline))
-#endif
-inline bool isFiniteF(float v) {
-  static_assert(sizeof(float) == 4, "isFiniteF assumes IEEE single precision");
+/// The bits of an IEEE single as an integer. For two floats that are not NaN, |a| < |b| exactly
+/// when (bitsOf(a) & 0x7FFFFFFF) < (bitsOf(b) & 0x7FFFFFFF) (+inf is the largest): magnitude
+/// tests and sign tests become integer operations, where on AVR each float comparison is a
+/// library call plus register moves.
+ENCODERLESS_ALWAYS_INLINE inline uint32_t bitsOf(float v) {
+  static_assert(sizeof(float) == 4, "bitsOf assumes IEEE single precision");
   uint32_t bits;
   memcpy(&bits, &v, sizeof bits);
-  return (bits & 0x7F800000UL) != 0x7F800000UL;
+  return bits;
 }
+
+/// bitsOf(|v|): orders non-NaN floats by magnitude; >= 0x7F800000 for inf and NaN.
+ENCODERLESS_ALWAYS_INLINE inline uint32_t magnitudeBits(float v) { return bitsOf(v) & 0x7FFFFFFFUL; }
+
+/// v > 0 and finite (not NaN, not +inf), as one integer comparison.
+ENCODERLESS_ALWAYS_INLINE inline bool isPositiveFinite(float v) { return bitsOf(v) - 1u < 0x7F7FFFFFUL; }
+
+/// False for NaN and +-inf. A test of the exponent bits (all ones only for NaN and inf): on AVR
+/// isnan() and isinf() are two library calls. Not inlined there: one call is smaller than the test.
+ENCODERLESS_AVR_NOINLINE inline bool isFiniteF(float v) { return magnitudeBits(v) < 0x7F800000UL; }
 
 /// Linear interpolation from a (t = 0) to b (t = 1).
 constexpr float lerp(float a, float b, float t) { return a + (b - a) * t; }
