@@ -117,60 +117,43 @@ namespace detail {
 /// v in [lo, hi] (finite bounds): false for NaN, which fails every comparison, and for +-inf.
 inline bool finiteIn(float v, float lo, float hi) { return v >= lo && v <= hi; }
 
-/// The sign bit of v (true for negative numbers and -0).
-inline bool signBit(float v) {
-  uint32_t bits;
-  memcpy(&bits, &v, sizeof bits);
-  return (bits >> 31) != 0;
-}
-
 inline bool pulseOk(uint16_t p) { return p >= 500 && p <= 2500; }
 
 /// -1, 0, +1 for the side of pulse p relative to stop.
 inline int8_t pulseSide(uint16_t p, uint16_t stop) { return p > stop ? 1 : (p < stop ? -1 : 0); }
 
+/// The bits of v (IEEE single precision).
+inline uint32_t floatBits(float v) {
+  uint32_t bits;
+  memcpy(&bits, &v, sizeof bits);
+  return bits;
+}
+
 inline bool sideOk(const ServoSideCalib& s) {
   if (!pulseOk(s.stopPulseUs) || !pulseOk(s.deadZonePulseUs) || !pulseOk(s.topPulseUs)) return false;
-  if (!finiteIn(s.deadZoneRateRadS, -20.0f, 20.0f) || !finiteIn(s.topRateRadS, -20.0f, 20.0f)) return false;
-  if (s.yawSign < -1 || s.yawSign > 1 || s.reserved != 0) return false;
-  const int8_t topSide = pulseSide(s.topPulseUs, s.stopPulseUs);
-  const int8_t deadSide = pulseSide(s.deadZonePulseUs, s.stopPulseUs);
-  // The top lies beyond the dead-zone edge, on the same side of the stop pulse.
-  if (topSide == 0 || (deadSide != 0 && deadSide != topSide)) return false;
-  if (absOf(int32_t(s.topPulseUs) - int32_t(s.stopPulseUs)) <=
-      absOf(int32_t(s.deadZonePulseUs) - int32_t(s.stopPulseUs)))
-    return false;
-  // Rate grows from the edge to the top and keeps its sign. Both are finite here and the top is
-  // not zero, so its sign is its sign bit (cheaper on AVR than comparisons).
-  if (fabsf(s.topRateRadS) <= fabsf(s.deadZoneRateRadS)) return false;
-  const bool topNegative = signBit(s.topRateRadS);
-  if (s.deadZoneRateRadS != 0.0f && signBit(s.deadZoneRateRadS) != topNegative) return false;
-  if (s.yawSign != 0 && s.yawSign != (topNegative ? -1 : 1)) return false;
-  return true;
+  if (uint8_t(s.yawSign + 1) > 2 || s.reserved != 0) return false;
+  // The top lies beyond the dead-zone edge, on the same side of the stop pulse (or the edge on it).
+  const int16_t top = int16_t(s.topPulseUs - s.stopPulseUs), dead = int16_t(s.deadZonePulseUs - s.stopPulseUs);
+  if (top > 0 ? !(dead >= 0 && dead < top) : !(top < 0 && dead <= 0 && dead > top)) return false;
+  // The rates in integers (on AVR every float comparison is a library call): for IEEE floats the
+  // magnitude bits order like the magnitudes, and NaN and inf lie above every finite value.
+  const uint32_t dz = floatBits(s.deadZoneRateRadS), tp = floatBits(s.topRateRadS);
+  const uint32_t dzMag = dz & 0x7FFFFFFFUL, tpMag = tp & 0x7FFFFFFFUL;
+  const uint32_t kMax = 0x41A00000UL;  // 20 rad/s
+  if (tpMag > kMax || dzMag > kMax) return false;
+  // Rate grows from the edge to the top and keeps its sign.
+  if (tpMag <= dzMag) return false;
+  if (dzMag != 0 && ((dz ^ tp) >> 31) != 0) return false;
+  return s.yawSign == 0 || (s.yawSign < 0) == ((tp >> 31) != 0);
 }
 
 /// A range check of one float field of the record (kept in flash on AVR): its byte offset, bounds.
+/// A range check of one float field of the record (kept in flash on AVR): its byte offset, the
+/// index of its name in problem()'s list, bounds.
 struct FieldRange {
-  uint8_t offset;
+  uint8_t offset, name;
   float lo, hi;
 };
-
-/// Index (into `checks`) of the first of checks[from..to) whose field is outside its range (or NaN),
-/// or `to` when all are in range.
-inline uint8_t firstOutOfRange(const CalibrationRecord& r, const FieldRange* checks, uint8_t from, uint8_t to) {
-  for (; from < to; ++from) {
-    FieldRange c;
-#if defined(__AVR__)
-    memcpy_P(&c, &checks[from], sizeof c);
-#else
-    c = checks[from];
-#endif
-    float v;
-    memcpy(&v, reinterpret_cast<const uint8_t*>(&r) + c.offset, sizeof v);
-    if (!finiteIn(v, c.lo, c.hi)) break;
-  }
-  return from;
-}
 
 }  // namespace detail
 
@@ -230,70 +213,58 @@ inline FlashStr CalibrationRecord::problem() const {
 }
 
 inline uint8_t CalibrationRecord::problemIndex() const {
-  // The float fields with plain ranges, in the order they are checked (a table: on AVR every
-  // comparison written out costs ~30 bytes of code).
+  // The float fields with plain ranges (a table: on AVR every comparison written out costs ~30
+  // bytes of code). A record with several problems names the first found: these, then the servo
+  // sides, the rule and the speed points.
   static const detail::FieldRange kRanges[]
 #if defined(__AVR__)
       PROGMEM
 #endif
       = {
-          {offsetof(CalibrationRecord, gyroBiasDps), -50.0f, 50.0f},
-          {offsetof(CalibrationRecord, gyroScale), 0.5f, 1.5f},
-          {offsetof(CalibrationRecord, pidKp), 1e-4f, 1000.0f},
-          {offsetof(CalibrationRecord, pidKi), 0.0f, 10000.0f},
-          {offsetof(CalibrationRecord, pidKd), 0.0f, 1000.0f},
-          {offsetof(CalibrationRecord, pidKu), 0.0f, 10000.0f},
-          {offsetof(CalibrationRecord, pidTuS), 0.0f, 10.0f},
-          {offsetof(CalibrationRecord, irKVoltCm), 1.0f, 200.0f},
-          {offsetof(CalibrationRecord, irCVolt), -1.0f, 5.0f},
-          {offsetof(CalibrationRecord, calibrationDurationS), 0.0f, 3600.0f},
+          {offsetof(CalibrationRecord, gyroBiasDps), 0, -50.0f, 50.0f},
+          {offsetof(CalibrationRecord, gyroScale), 1, 0.5f, 1.5f},
+          {offsetof(CalibrationRecord, pidKp), 5, 1e-4f, 1000.0f},
+          {offsetof(CalibrationRecord, pidKi), 6, 0.0f, 10000.0f},
+          {offsetof(CalibrationRecord, pidKd), 7, 0.0f, 1000.0f},
+          {offsetof(CalibrationRecord, pidKu), 8, 0.0f, 10000.0f},
+          {offsetof(CalibrationRecord, pidTuS), 9, 0.0f, 10.0f},
+          {offsetof(CalibrationRecord, irKVoltCm), 14, 1.0f, 200.0f},
+          {offsetof(CalibrationRecord, irCVolt), 15, -1.0f, 5.0f},
+          {offsetof(CalibrationRecord, calibrationDurationS), 16, 0.0f, 3600.0f},
       };
   static_assert(kCalibrationRecordSize <= 255, "FieldRange offsets are one byte");
-  uint8_t bad = kNoProblem;  // else the index of the name problem() returns
-  uint8_t k = detail::firstOutOfRange(*this, kRanges, 0, 2);  // gyro
-  if (k < 2) {
-    bad = k;
-  } else {
-    for (uint8_t m = 0; m < 2 && bad == kNoProblem; ++m) {
-      const ServoSideCalib& f = servo[m][kForward];
-      const ServoSideCalib& b = servo[m][kBackward];
-      if (!detail::sideOk(f) || !detail::sideOk(b)) bad = 2;
-      // Forward and backward of one motor lie on opposite pulse sides and turn the robot opposite ways.
-      else if (detail::pulseSide(f.topPulseUs, f.stopPulseUs) == detail::pulseSide(b.topPulseUs, b.stopPulseUs))
-        bad = 3;
-      else if (detail::signBit(f.topRateRadS) == detail::signBit(b.topRateRadS))  // tops non-zero (sideOk)
-        bad = 4;
-    }
+  for (uint8_t k = 0; k < sizeof kRanges / sizeof kRanges[0]; ++k) {
+    detail::FieldRange c;
+#if defined(__AVR__)
+    memcpy_P(&c, &kRanges[k], sizeof c);
+#else
+    c = kRanges[k];
+#endif
+    float v;
+    memcpy(&v, reinterpret_cast<const uint8_t*>(this) + c.offset, sizeof v);
+    if (!detail::finiteIn(v, c.lo, c.hi)) return c.name;
   }
-  if (bad == kNoProblem) {
-    k = detail::firstOutOfRange(*this, kRanges, 2, 7);  // PID
-    if (k < 7) bad = uint8_t(k + 3);
+  for (uint8_t m = 0; m < 2; ++m) {
+    const ServoSideCalib& f = servo[m][kForward];
+    const ServoSideCalib& b = servo[m][kBackward];
+    if (!detail::sideOk(f) || !detail::sideOk(b)) return 2;
+    // Forward and backward of one motor lie on opposite pulse sides and turn the robot opposite ways.
+    if ((f.topPulseUs > f.stopPulseUs) == (b.topPulseUs > b.stopPulseUs)) return 3;  // tops off stop (sideOk)
+    if (((detail::floatBits(f.topRateRadS) ^ detail::floatBits(b.topRateRadS)) >> 31) == 0) return 4;
   }
   // A rule this library knows: the last TuningRule value (update when control appends one). Not
   // tuningConstants(), whose table avr-gcc keeps in RAM.
-  if (bad == kNoProblem && pidRule > uint8_t(TuningRule::ZieglerNicholsP)) bad = 10;
-  for (uint8_t d = 0; d < 2 && bad == kNoProblem; ++d) {
-    if (speedPointCount[d] < 1 || speedPointCount[d] > kSpeedPointsMax) {
-      bad = 11;
-      break;
-    }
-    for (uint8_t i = 0; i < speedPointCount[d]; ++i) {
+  if (pidRule > uint8_t(TuningRule::ZieglerNicholsP)) return 10;
+  for (uint8_t d = 0; d < 2; ++d) {
+    const uint8_t n = speedPointCount[d];
+    if (n < 1 || n > kSpeedPointsMax) return 11;
+    for (uint8_t i = 0; i < n; ++i) {
       const SpeedPoint& p = speed[d][i];
-      if (!detail::finiteIn(p.commandRadS, 1e-3f, 20.0f) || !detail::finiteIn(p.speedCmS, 1e-3f, 200.0f)) {
-        bad = 12;
-        break;
-      }
-      if (i > 0 && !(p.commandRadS > speed[d][i - 1].commandRadS)) {
-        bad = 13;
-        break;
-      }
+      if (!detail::finiteIn(p.commandRadS, 1e-3f, 20.0f) || !detail::finiteIn(p.speedCmS, 1e-3f, 200.0f)) return 12;
+      if (i > 0 && !(p.commandRadS > speed[d][i - 1].commandRadS)) return 13;
     }
   }
-  if (bad == kNoProblem) {
-    k = detail::firstOutOfRange(*this, kRanges, 7, 10);  // IR, duration
-    if (k < 10) bad = uint8_t(k + 7);
-  }
-  return bad;
+  return kNoProblem;
 }
 
 }  // namespace encoderless
