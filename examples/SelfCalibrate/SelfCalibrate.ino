@@ -29,8 +29,6 @@ using namespace encoderless;
 const uint8_t kLeftServoPin = 7, kRightServoPin = 6, kIrPin = A0, kButtonPin = 12;
 typedef ArduinoRobot<Servo> MyRobot;
 
-// 1: calibrate the thesis's way (for comparisons); set with -DSELFCALIBRATE_THESIS=1 or here.
-
 MyRobot robot(kLeftServoPin, kRightServoPin, kIrPin);
 EepromStorage eeprom;
 CalibrationStore<EepromStorage> store(eeprom);
@@ -38,10 +36,16 @@ CalibrationRecord calibration;
 float speedCmS = 5;
 bool wallBounce = false;
 
+// The stored calibration, or the thesis's defaults when none is stored or it is not plausible.
+Status loadStored() {
+  const Status s = store.load(calibration);
+  if (s != Status::Ok || !calibration.isPlausible()) calibration = CalibrationRecord::defaults();
+  return s;
+}
+
 void calibrate() {
-  CalibrationRecord fresh = calibration;  // keeps this sensor's IR fit, if one is stored
   SelfCalibration<MyRobot> selfCalibration(robot, SELFCALIBRATE_THESIS ? SelfCalibrationConfig::thesis() : SelfCalibrationConfig());
-  selfCalibration.begin(micros(), fresh);
+  selfCalibration.begin(micros(), calibration);  // measured in place; keeps a stored IR fit
   uint32_t lastPrint = micros();
   while (selfCalibration.update(micros()) == Status::Busy) {
     if (elapsedUs(micros(), lastPrint) >= 1000000UL) {
@@ -59,9 +63,9 @@ void calibrate() {
     Serial.print(F("calibration failed: "));
     selfCalibration.printFailure(Serial);
     Serial.println(F(" (stored calibration unchanged)"));
+    loadStored();
     return;
   }
-  calibration = fresh;
   Serial.println(store.save(calibration) == Status::Ok ? F("calibration saved") : F("calibration NOT saved"));
 }
 
@@ -74,10 +78,9 @@ void setup() {
     Serial.println(toString(imu));
     for (;;) {}
   }
-  const Status loaded = store.load(calibration);
+  const Status loaded = loadStored();
   Serial.print(F("stored calibration: "));
   Serial.println(toString(loaded));
-  if (loaded != Status::Ok || !calibration.isPlausible()) calibration = CalibrationRecord::defaults();
   // Calibrate if nothing is stored, if only an IR fit is (examples/IrSensorFit), or on request.
   if (loaded != Status::Ok || (calibration.stepsDone & kStepsAll) != kStepsAll || digitalRead(kButtonPin) == LOW)
     calibrate();
