@@ -126,7 +126,7 @@ RunResult approach(sim::World& w, SharpIr<WorldAnalog>& ir, const Drive& d, doub
   ApproachSpeed<32> speed;
   const uint32_t binUs = uint32_t((kEnterCm - 11.5) / expectedCmS / 30.0 * 1e6);
   speed.setBinUs(binUs);
-  speed.setWindowUs(32u * binUs);
+  speed.setWindowUs(64u * binUs);  // holds the whole stretch (~30 bins), with room for a slow run
   // Readings count from the first one inside kEnterCm on, whatever they read (see the pitfall in
   // approach_speed.h), until the first one below 11.5 cm.
   speed.setStretch(11.5f, kEnterCm, WallMotion::Toward);

@@ -80,7 +80,8 @@ TEST_CASE("noise: the error stays within a few standard errors, which shrink wit
   CHECK(a.residualRmsCm() < 0.3f);
 
   ApproachSpeed<> shortWin;
-  shortWin.setWindowUs(1000000);
+  shortWin.setWindowUs(1000000);  // covers the last 0.5-1 s: 5-10 bins
+  shortWin.setMinPoints(5);
   Lcg m;
   feed(shortWin, 0, 3000000, 40.0f, 3.0f, [&] { return 0.8f * m.next(); });
   REQUIRE(shortWin.status() == Status::Ok);
@@ -162,14 +163,30 @@ TEST_CASE("a gap in the readings: old bins fall out of the window, reset forgets
   CHECK(a.validPoints() == 0);
 }
 
-TEST_CASE("a small N keeps at most N bins") {
-  ApproachSpeed<8> a;
-  a.setMinPoints(6);
-  feed(a, 0, 3000000, 40.0f, 5.0f, [] { return 0.0f; });
-  REQUIRE(a.status() == Status::Ok);
-  CHECK(a.validPoints() == 8);
-  CHECK(a.spanS() == doctest::Approx(0.7f).epsilon(0.05));
-  CHECK(a.approachSpeedCmPerS() == doctest::Approx(5.0f).epsilon(1e-3));
+TEST_CASE("the window: the estimate covers between half the window and all of it; N changes nothing") {
+  ApproachSpeed<> a;
+  ApproachSpeed<8> small;  // N no longer sizes a buffer: the same estimator
+  a.setWindowUs(800000);
+  small.setWindowUs(800000);
+  a.setMinPoints(3);
+  small.setMinPoints(3);
+  float minSpan = 1e9f, maxSpan = 0.0f;
+  for (uint32_t e = 0; e <= 5000000; e += 10000) {
+    const float d = 40.0f - 5.0f * float(e) * 1e-6f;
+    const bool closed = a.add(e, d, true);
+    CHECK(small.add(e, d, true) == closed);
+    if (!closed || e < 1000000) continue;
+    REQUIRE(a.status() == Status::Ok);
+    CHECK(a.approachSpeedCmPerS() == doctest::Approx(5.0f).epsilon(1e-3));
+    CHECK(small.approachSpeedCmPerS() == a.approachSpeedCmPerS());
+    CHECK(small.spanS() == a.spanS());
+    minSpan = std::fmin(minSpan, a.spanS());
+    maxSpan = std::fmax(maxSpan, a.spanS());
+  }
+  MESSAGE("0.8 s window, 100 ms bins: the fit spans " << minSpan << " to " << maxSpan << " s");
+  CHECK(minSpan >= 0.4f - 0.001f);
+  CHECK(maxSpan <= 0.8f + 0.001f);
+  CHECK(maxSpan - minSpan > 0.25f);  // it does slide: old bins leave
 }
 
 TEST_CASE("stretch: readings admitted by time, not by value, so the noisy far edge does not bias") {
