@@ -31,7 +31,9 @@
 #endif
 
 #include <math.h>
+#include <stddef.h>
 #include <stdint.h>
+#include <string.h>
 
 #include "../control/pid.h"
 #include "../control/relay_autotuner.h"
@@ -167,6 +169,9 @@ class SelfCalibration {
     failMotor_ = 0xFF;
     failPulseUs_ = 0;
     wallSeen_ = 0;
+    tuning_.status = Status::NotStarted;
+    scaleSightings_ = 0;
+    scaleMeasuredDeg_ = NAN;
     out.stepsDone = 0;
     robot_.imu.setScaleCorrection(out.gyroScale);  // the scale step measures relative to it
     robot_.ir.setModel(SharpIrModel(out.irKVoltCm, out.irCVolt));  // this sensor's fit, if stored
@@ -219,8 +224,18 @@ class SelfCalibration {
   CalibStep step() const { return step_; }
   /// The step that failed (Failed state), else the current one.
   CalibStep failedStep() const { return failedStep_; }
-  /// Progress of the current step, 0..1.
-  float fraction() const { return clamp(fraction_, 0.0f, 1.0f); }
+  /// Progress of the current step, 0..1: the time in it against what it takes on a GNBot-like
+  /// robot (B and C count as one step).
+  float fraction() const {
+    // Deciseconds per step, halved (CalibStep order): a table is smaller than a formula per step.
+    static const uint8_t kHalfDs[]
+#if defined(__AVR__)
+        PROGMEM
+#endif
+        = {1, 1, 13, 28, 28, 3, 130, 2, 1, 1, 47};
+    const uint8_t i = uint8_t(step_) < sizeof kHalfDs ? uint8_t(step_) : 0;
+    return minOf(float(elapsedUs(now_, stepStartUs_)) / (float(uint8_t(detail::flashByte(reinterpret_cast<const char*>(&kHalfDs[i])))) * 2e5f), 1.0f);
+  }
   /// Seconds since begin().
   float elapsedSeconds(uint32_t nowUs) const { return elapsedS(nowUs, startUs_); }
   /// For NoMotion: the motor (kLeftMotor/kRightMotor) and the last pulse tried (us).
@@ -232,7 +247,7 @@ class SelfCalibration {
   /// between two sightings a turn apart (deg; NaN until measured).
   uint8_t scaleSightings() const { return scaleSightings_; }
   float scaleMeasuredDeg() const { return scaleMeasuredDeg_; }
-  /// Ku/Tu of step D (status Ok when it succeeded).
+  /// Ku/Tu of step D (status Ok when it succeeded; NotStarted before it ran).
   const TuningResult& tuning() const { return tuning_; }
 
   /// One readable line for the failure, e.g. "left motor did not move up to 1700 us".
@@ -290,7 +305,6 @@ class SelfCalibration {
     failedStep_ = s;
     stepStartUs_ = now_;
     phase_ = 0;
-    fraction_ = 0.0f;
   }
 
   void fail(Status why) {
@@ -373,7 +387,6 @@ class SelfCalibration {
   void wallCheck() {
     float d;
     const bool ok = irCm(d) && d >= Cfg::wallMinCm && d <= Cfg::wallMaxCm;
-    fraction_ = float(stepUs()) * (1.0f / float(Cfg::wallTimeoutUs));
     if (!ok) wallSeen_ = 0;
     else if (irFresh_ && ++wallSeen_ >= 5) {  // five fresh readings in a row: a wall, not a glint
       startGyro();
@@ -393,7 +406,6 @@ class SelfCalibration {
 
   void gyro() {
     if (phase_ == 0) {
-      fraction_ = float(stepUs()) * (1e-6f / Cfg::gyroWindowS);
       const Status s = robot_.imu.calibrationStatus();
       if (s == Status::Busy) return;
       if (s != Status::Ok) {
@@ -424,7 +436,6 @@ class SelfCalibration {
     ema_ = 0.6f * ema_ + 0.4f * rate;
     mark_ = yaw();
     phaseUs_ = now_;
-    fraction_ = Cfg::thesisSettleDegPerMin / maxOf(ema_, Cfg::thesisSettleDegPerMin);
     if (ema_ <= Cfg::thesisSettleDegPerMin) gyroDone();
 #endif
   }
@@ -473,7 +484,6 @@ class SelfCalibration {
       return;
     }
 #endif
-    fraction_ = (float(side_) + (edgeFound_ ? 0.5f : 0.0f)) * 0.25f;
     const uint32_t inStep = phaseUs();
     if (phase_ == 0) {  // wheels spinning down after the previous side
       if (inStep < Cfg::spinDownUs) return;
@@ -614,7 +624,6 @@ class SelfCalibration {
   // The thesis: 1 us steps every 50 ms until |rate| >= 0.15 rad/s (dead-zone edge); later the
   // top pulse is held 0.5 s and its rate measured over the next 0.5 s.
   void thesisMotors() {
-    fraction_ = float(side_) / 8.0f + (step_ == CalibStep::TopSpeed ? 0.5f : 0.0f);
     if (step_ == CalibStep::DeadZone) {
       if (phase_ == 0) {
         if (phaseUs() < Cfg::spinDownUs) return;
@@ -688,7 +697,6 @@ class SelfCalibration {
 
   void face() {
     const float err = angleDiffDeg(wallHeading_, yaw());
-    fraction_ = float(stepUs()) * (1.0f / float(Cfg::faceTimeoutUs));
     settleUs_ = (absOf(err) < Cfg::faceToleranceDeg && absOf(robot_.imu.rateDps()) < 5.0f) ? settleUs_ + dtUs_ : 0;
     const bool late = stepUs() > Cfg::faceTimeoutUs;
     // Settled; or, at the time limit, close enough that what follows does not suffer from it.
@@ -738,7 +746,6 @@ class SelfCalibration {
 #if ENCODERLESS_WITH_THESIS_MODE
     if (cfg_.thesisTune) {
       const float cmd = search_.update(now_, yaw());
-      fraction_ = float(stepUs()) * (1e-6f / 20.0f);
       if (!search_.isDone()) {
         robot_.motors.drive(0.0f, cmd);
         return;
@@ -749,7 +756,6 @@ class SelfCalibration {
 #endif
     {
       const float cmd = relay_.update(now_, yaw());
-      fraction_ = float(relay_.cycles()) * 0.2f;
       if (!relay_.isDone()) {
         robot_.motors.drive(0.0f, cmd);
         return;
@@ -769,11 +775,9 @@ class SelfCalibration {
       fail(tuning_.status);
       return;
     }
-    rec_->pidKu = tuning_.ultimateGain;
-    rec_->pidTuS = tuning_.ultimatePeriodS;
-    rec_->pidKp = tuning_.gains.kp;
-    rec_->pidKi = tuning_.gains.ki;
-    rec_->pidKd = tuning_.gains.kd;
+    // Kp, Ki, Kd then Ku, Tu lie side by side in both (checked below): two copies, not five.
+    memcpy(&rec_->pidKp, &tuning_.gains, 3 * sizeof(float));
+    memcpy(&rec_->pidKu, &tuning_.ultimateGain, 2 * sizeof(float));
     rec_->pidRule = uint8_t(rule);
     rec_->stepsDone |= kStepPidTune;
     faceThen(cfg_.gyroScale && !thesisGyro() ? CalibStep::GyroScale : CalibStep::LinearSpeed, tuning_.gains);
@@ -867,7 +871,6 @@ class SelfCalibration {
     const float start = wallHeading_ - Cfg::scaleMarginDeg;
     if (phase_ == 1) {
       target_ += Cfg::scaleTurnDps * dtS();
-      fraction_ = (target_ - start) * (1.0f / kScaleSpanDeg);
     }
     if (float(stepUs()) * 1e-6f > 4.0f + 2.0f * kScaleSpanDeg / Cfg::scaleTurnDps) {
       fail(Status::Timeout);
@@ -963,7 +966,6 @@ class SelfCalibration {
   }
 
   void speed() {
-    fraction_ = (float(run_) + 0.5f) / float(runCount());
     if (phase_ == 0) {  // pause between runs
       robot_.motors.stop();
       if (phaseUs() >= 200000u) startRun();
@@ -1075,26 +1077,28 @@ class SelfCalibration {
     bool lastSeen = false;
   };
 
+  // Only what the accessors show before begin() starts with a value; the rest is set where its
+  // step starts (a constructor storing ~50 zeros is ~200 bytes of AVR code).
   RobotT& robot_;
   SelfCalibrationConfig cfg_;
   CalibrationRecord* rec_ = nullptr;
   Status status_ = Status::NotStarted;
-  Status speedFail_ = Status::Ok;
-  CalibStep step_ = CalibStep::Idle, failedStep_ = CalibStep::Idle, afterFace_ = CalibStep::Done;
-  uint32_t startUs_ = 0, stepStartUs_ = 0, phaseUs_ = 0, markUs_ = 0, settleUs_ = 0, now_ = 0, tickUs_ = 0,
-           dtUs_ = 0;
-  float target_ = 0.0f, fraction_ = 0.0f, mark_ = 0.0f, wallHeading_ = 0.0f, maxFwdRadS_ = 0.0f;
-  float scaleMeasuredDeg_ = NAN;
+  Status speedFail_;
+  CalibStep step_ = CalibStep::Idle, failedStep_ = CalibStep::Idle, afterFace_;
+  uint32_t startUs_ = 0, stepStartUs_ = 0, now_ = 0;
+  uint32_t phaseUs_, markUs_, settleUs_, tickUs_, dtUs_;
+  float wallHeading_ = 0.0f, scaleMeasuredDeg_ = NAN;
+  float target_, mark_, maxFwdRadS_;
 #if ENCODERLESS_WITH_THESIS_MODE
-  float ema_ = 0.0f, speedSum_ = 0.0f;
+  float ema_, speedSum_;
 #endif
-  uint16_t pulseUs_ = 0, edgePulseUs_ = 0, failPulseUs_ = 0, motorStartUs_ = 0;
-  uint8_t phase_ = 0, side_ = 0, moving_ = 0, wallSeen_ = 0, run_ = 0, failMotor_ = 0xFF, probe_ = 0;
-  uint8_t scaleSightings_ = 0;
-  bool edgeFound_ = false, irFresh_ = false, irPending_ = false;
-  bool positioning_ = false, firstToward_ = true, retuned_ = false;
+  uint16_t failPulseUs_ = 0;
+  uint16_t pulseUs_, edgePulseUs_, motorStartUs_;
+  uint8_t failMotor_ = 0xFF, scaleSightings_ = 0;
+  uint8_t phase_, side_, moving_, wallSeen_, run_, probe_;
+  bool edgeFound_, irFresh_, irPending_, positioning_, firstToward_, retuned_;
   Pid pid_;
-  TuningResult tuning_ = {Status::NotStarted, 0, 0, 0, 0, 0, TuningRule::TyreusLuybenPid, {0, 0, 0}};
+  TuningResult tuning_;  ///< valid once step D has run
   // The working objects of the steps, one step at a time: each is made (assigned a fresh object)
   // where its step starts, so they share their RAM.
 #if ENCODERLESS_WITH_THESIS_MODE
@@ -1113,6 +1117,11 @@ class SelfCalibration {
     UltimateGainSearch search_;  // D, thesis
 #endif
   };
+  static_assert(offsetof(CalibrationRecord, pidKd) == offsetof(CalibrationRecord, pidKp) + 8 &&
+                    offsetof(CalibrationRecord, pidTuS) == offsetof(CalibrationRecord, pidKu) + 4 &&
+                    offsetof(TuningResult, ultimatePeriodS) == offsetof(TuningResult, ultimateGain) + 4 &&
+                    sizeof(PidGains) == 3 * sizeof(float),
+                "tune() copies the PID fields as two blocks");
   static_assert(__is_trivially_copyable(LineFit) && __is_trivially_copyable(RelayAutotuner) &&
                     __is_trivially_copyable(SpeedRunFit) && __is_trivially_copyable(ScaleState),
                 "SelfCalibration starts its union members by assignment");

@@ -1,19 +1,21 @@
 // One linear-speed run of self-calibration step E, as a streaming fit: the weighted least-squares
-// slope of IR distance against time over one stretch [nearCm, farCm] of the run, from sums alone
-// (about 30 bytes; a buffer of readings would be hundreds).
+// slope of IR distance against time over one stretch [nearCm, farCm] of the run (about 46 bytes;
+// a buffer of readings would be hundreds).
 //
 // Readings are admitted by time, not by value: from the first valid one inside the stretch on,
 // whatever they read, until the first one past its other end (dropping far readings by value
 // would keep those that read short and pull the slope down). A reading's noise in cm grows as d^2
-// (the Sharp's noise in volts is even, and dd/dv = d^2/K), so each is weighted by 1/limit(d)^2,
-// limit(d) = 2 cm * (1 + (d/30 cm)^2): the near, precise part of a run counts for what it is worth.
-// Times and distances enter relative to the first admitted reading, which keeps the sums exact
-// enough in float.
+// (the Sharp's noise in volts is even, and dd/dv = d^2/K), so the near, precise part of a run
+// should count more: weight 1/limit(d)^2 with limit(d) = 1 + (d/30 cm)^2, which is 3.4 times
+// larger at 16 cm than at 35 cm. The weights are whole numbers (3 below 21 cm, 2 below 29 cm,
+// else 1; within 15 % of that curve), so the plain LineFit does the work: a reading of weight k
+// enters k times, which is exactly the weighted least-squares line.
 #ifndef ENCODERLESS_CALIB_SPEED_RUN_FIT_H
 #define ENCODERLESS_CALIB_SPEED_RUN_FIT_H
 
 #include <stdint.h>
 
+#include "../core/line_fit.h"
 #include "../core/numeric.h"
 #include "../core/status.h"
 #include "../core/timing.h"
@@ -24,10 +26,14 @@ class SpeedRunFit {
  public:
   /// Fewest admitted readings for an estimate (~0.8 s of a 38 ms ranger).
   static constexpr uint8_t kMinReadings = 20;
+  /// Largest RMS residual of a run against its line, cm: the ranger's noise is ~2 cm at 40 cm.
+  static constexpr float kMaxResidualCm = 4.0f;
 
   /// Start a run over [nearCm, farCm], toward the wall (distance falling) or away from it.
   void begin(float nearCm, float farCm, bool toward) {
-    *this = SpeedRunFit();
+    fit_.reset();
+    n_ = 0;
+    state_ = kBefore;
     near_ = nearCm;
     far_ = farCm;
     toward_ = toward;
@@ -42,54 +48,37 @@ class SpeedRunFit {
       if (!(toward_ ? cm < far_ : cm > near_)) return false;
       state_ = kInside;
       t0Us_ = tUs;
-      cm0_ = cm;
     }
     if (toward_ ? cm < near_ : cm > far_) {
       state_ = kAfter;
       return true;
     }
-    const float x = elapsedS(tUs, t0Us_), y = cm - cm0_;
-    const float r = cm * (1.0f / 30.0f);
-    const float l = 2.0f * (1.0f + r * r);
-    const float w = 1.0f / (l * l);
-    const float wx = w * x, wy = w * y;
-    sw_ += w;
-    swx_ += wx;
-    swy_ += wy;
-    swxx_ += wx * x;
-    swxy_ += wx * y;
-    swyy_ += wy * y;
-    if (n_ < 0xFFFFu) ++n_;
+    const float x = elapsedS(tUs, t0Us_);
+    const uint8_t k = cm < 21.0f ? 3 : (cm < 29.0f ? 2 : 1);
+    for (uint8_t i = 0; i < k; ++i) fit_.add(x, cm);
+    if (n_ < 0xFF) ++n_;
     return false;
   }
 
-  /// Ok; NotEnoughData (fewer than kMinReadings, or no time spread); Outliers (the readings'
-  /// RMS residual is beyond the limit at their distance: something else than a wall at constant
+  /// Ok; NotEnoughData (fewer than kMinReadings, or no time spread); Outliers (the readings lie
+  /// further from their line than the ranger's noise: something else than a wall at constant
   /// speed was seen).
   Status status() const {
-    if (n_ < kMinReadings) return Status::NotEnoughData;
-    const float sxx = swxx_ - swx_ * swx_ / sw_;
-    if (!(sxx > 0.0f)) return Status::NotEnoughData;
-    const float sxy = swxy_ - swx_ * swy_ / sw_;
-    const float sse = swyy_ - swy_ * swy_ / sw_ - sxy * sxy / sxx;
-    // sse is the sum of (residual / limit)^2: their mean must stay below 1.
-    return sse > float(n_) ? Status::Outliers : Status::Ok;
+    if (n_ < kMinReadings || !fit_.valid()) return Status::NotEnoughData;
+    return fit_.residualRms() > kMaxResidualCm ? Status::Outliers : Status::Ok;
   }
 
   /// d(distance)/dt, cm/s (negative toward the wall); meaningful when status() is Ok.
-  float rateCmPerS() const {
-    const float sxx = swxx_ - swx_ * swx_ / sw_;
-    return (swxy_ - swx_ * swy_ / sw_) / sxx;
-  }
-  uint16_t count() const { return n_; }
+  float rateCmPerS() const { return fit_.slope(); }
+  /// Readings admitted so far.
+  uint8_t count() const { return n_; }
 
  private:
   enum : uint8_t { kBefore = 0, kInside = 1, kAfter = 2 };
+  LineFit fit_;
   uint32_t t0Us_ = 0;
-  float cm0_ = 0.0f, near_ = 0.0f, far_ = 0.0f;
-  float sw_ = 0.0f, swx_ = 0.0f, swy_ = 0.0f, swxx_ = 0.0f, swxy_ = 0.0f, swyy_ = 0.0f;
-  uint16_t n_ = 0;
-  uint8_t state_ = kBefore;
+  float near_ = 0.0f, far_ = 0.0f;
+  uint8_t n_ = 0, state_ = kBefore;
   bool toward_ = true;
 };
 
