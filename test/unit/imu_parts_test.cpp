@@ -1,13 +1,15 @@
-// The imu building blocks on their own: yaw integration, rest calibration, zero-velocity update,
+// The imu building blocks on their own: yaw integration, integer rate sums, rest calibration, zero-velocity update,
 // DMP chunking, quaternion parsing and the register-map helpers.
 #include "doctest_el.h"
 
 #include <math.h>
+#include <cmath>
 #include <stdint.h>
 
 #include "encoderless/imu/dmp_image.h"
 #include "encoderless/imu/dmp_packet.h"
 #include "encoderless/imu/mpu6050_registers.h"
+#include "encoderless/imu/rate_block.h"
 #include "encoderless/imu/rest_calibration.h"
 #include "encoderless/imu/yaw_integrator.h"
 #include "encoderless/imu/zero_rate_update.h"
@@ -25,22 +27,29 @@ struct Lcg {
 };
 }  // namespace
 
-TEST_CASE("YawIntegrator: bias, scale, batch rate, gap fill") {
+TEST_CASE("YawIntegrator: bias, scale, rate of the last increment, gap fill") {
   YawIntegrator y;
   y.setBiasDps(2.0f);
   for (int i = 0; i < 200; ++i) y.addRate(12.0f, 0.005f);  // 1 s at 12 deg/s measured
-  y.endBatch();
   CHECK(y.yawDeg() == doctest::Approx(10.0f).epsilon(1e-4));
   CHECK(y.rateDps() == doctest::Approx(10.0f).epsilon(1e-4));
+  y.addDelta(0.12f, 0.01f);  // one batch of two samples: the rate is its mean
+  CHECK(y.rateDps() == doctest::Approx(10.0f).epsilon(1e-4));
+  CHECK(y.yawDeg() == doctest::Approx(10.1f).epsilon(1e-4));
   y.fillGap(0.5f);
-  CHECK(y.yawDeg() == doctest::Approx(15.0f).epsilon(1e-4));
+  CHECK(y.yawDeg() == doctest::Approx(15.1f).epsilon(1e-4));
   y.setScale(0.5f);
   y.addRate(2.0f, 1.0f);  // no motion after the bias
+  CHECK(y.rateDps() == doctest::Approx(0.0f));
   y.addRate(22.0f, 1.0f);
-  CHECK(y.yawDeg() == doctest::Approx(25.0f).epsilon(1e-4));
+  CHECK(y.yawDeg() == doctest::Approx(25.1f).epsilon(1e-4));
+  CHECK(y.rateDps() == doctest::Approx(10.0f).epsilon(1e-4));
   y.setYawDeg(-3.0f);
   CHECK(y.yawDeg() == doctest::Approx(-3.0f));
   CHECK(y.biasDps() == 2.0f);
+  y.reset(7.0f);
+  CHECK(y.yawDeg() == doctest::Approx(7.0f));
+  CHECK(y.rateDps() == 0.0f);
 }
 
 TEST_CASE("YawIntegrator: tiny increments are not lost after many turns") {
@@ -54,16 +63,41 @@ TEST_CASE("YawIntegrator: tiny increments are not lost after many turns") {
   CHECK(n.yawDeg() + 36000.0f == doctest::Approx(-2.0f).epsilon(0.01));
 }
 
+namespace {
+// Rates as the driver gives them to the bias estimates in DMP mode: milli-deg/s counts.
+const float kK = 0.001f;
+int16_t mdps(float rateDps) { return int16_t(lroundf(rateDps * 1000.0f)); }
+}  // namespace
+
+TEST_CASE("RateBlock: mean and variance from integer sums, saturating squares") {
+  RateBlock b;
+  b.ref = 100;
+  const int16_t xs[] = {98, 100, 102, 104};
+  for (int16_t x : xs) b.add(x);
+  float m = 0, v = 0;
+  b.stats(m, v);
+  CHECK(m == doctest::Approx(1.0f));  // mean 101, relative to 100
+  CHECK(v == doctest::Approx(5.0f));  // population variance of 98, 100, 102, 104
+  RateBlock big;
+  big.ref = -32768;
+  for (int i = 0; i < 3; ++i) big.add(32767);
+  CHECK(big.sumSq == 0xFFFFFFFFu);  // saturated, not wrapped: reads as a huge spread
+  big.clear();
+  CHECK(big.n == 0);
+  CHECK(big.ref == -32768);
+}
+
 TEST_CASE("RestCalibration: mean of a still window; restart on a bump; Moved; Timeout; settled") {
   RestCalibration c;
+  RateBlock b;
   CHECK(c.status() == Status::NotStarted);
   c.config().windowS = 4.0f;
   Lcg n;
   SUBCASE("still") {
-    c.start(0);
+    c.start(0, 0.005f, kK);
     uint32_t t = 0;
     for (int i = 0; i < 800; ++i) {
-      c.addSample(3.0f + 0.1f * n.next(), 0.005f);
+      c.addSample(b, mdps(3.0f + 0.1f * n.next()));
       t += 5000;
       c.poll(t);
     }
@@ -72,68 +106,88 @@ TEST_CASE("RestCalibration: mean of a still window; restart on a bump; Moved; Ti
     CHECK(c.residualDriftDpm() > 0.0f);
     CHECK(c.residualDriftDpm() < 0.3f);
     CHECK(c.restarts() == 0);
-    CHECK(c.windowS() == doctest::Approx(4.0f).epsilon(0.01));
+    CHECK(float(c.windowSamples()) * 0.005f == doctest::Approx(4.0f).epsilon(0.01));
   }
   SUBCASE("bump then still") {
-    c.start(0);
-    for (int i = 0; i < 300; ++i) c.addSample(3.0f + 0.1f * n.next(), 0.005f);
-    for (int i = 0; i < 20; ++i) c.addSample(30.0f, 0.005f);  // 0.1 s knock
-    for (int i = 0; i < 1000 && c.running(); ++i) c.addSample(3.0f + 0.1f * n.next(), 0.005f);
+    c.start(0, 0.005f, kK);
+    for (int i = 0; i < 300; ++i) c.addSample(b, mdps(3.0f + 0.1f * n.next()));
+    for (int i = 0; i < 20; ++i) c.addSample(b, mdps(30.0f));  // 0.1 s knock
+    for (int i = 0; i < 1000 && c.running(); ++i) c.addSample(b, mdps(3.0f + 0.1f * n.next()));
     CHECK(c.poll(10000000) == Status::Ok);
     CHECK(c.restarts() >= 1);  // two if the knock straddles a segment boundary
     CHECK(c.restarts() <= 2);
     CHECK(c.biasDps() == doctest::Approx(3.0f).epsilon(0.002));
   }
+  SUBCASE("a slow push is seen in the spread of the segment means") {
+    c.start(0, 0.005f, kK);
+    for (int i = 0; i < 400; ++i) c.addSample(b, mdps(3.0f + 0.05f * n.next()));
+    for (int i = 0; i < 400 && c.running(); ++i) c.addSample(b, mdps(3.3f + 0.05f * n.next()));
+    CHECK(c.restarts() >= 1);
+    CHECK(c.running());
+  }
   SUBCASE("never still: Moved at the timeout") {
     c.config().timeoutS = 10.0f;
-    c.start(0);
+    c.start(0, 0.005f, kK);
     uint32_t t = 0;
     for (int i = 0; i < 2400; ++i) {
-      c.addSample(3.0f + 5.0f * sinf(float(i) * 0.01f), 0.005f);
+      c.addSample(b, mdps(3.0f + 5.0f * sinf(float(i) * 0.01f)));
       t += 5000;
       c.poll(t);
     }
     CHECK(c.status() == Status::Moved);
   }
   SUBCASE("no samples: Timeout") {
-    c.start(1000);
+    c.start(1000, 0.005f, kK);
     CHECK(c.poll(5000000) == Status::Busy);
     CHECK(c.poll(1000 + 30000000) == Status::Timeout);
   }
   SUBCASE("settled criterion (DMP mode): a drifting window is not accepted") {
-    c.config().settledDps = 0.5f / 60.0f;
     c.config().timeoutS = 20.0f;
-    c.start(0);
-    for (int i = 0; i < 2000; ++i) c.addSample(0.02f + 0.01f * n.next(), 0.005f);  // 1.2 deg/min
+    c.start(0, 0.005f, kK, true);
+    for (int i = 0; i < 2000; ++i) c.addSample(b, mdps(0.02f + 0.01f * n.next()));  // 1.2 deg/min
     CHECK(c.running());
     CHECK(c.restarts() >= 2);
-    for (int i = 0; i < 2000 && c.running(); ++i) c.addSample(0.003f + 0.01f * n.next(), 0.005f);
+    for (int i = 0; i < 2000 && c.running(); ++i) c.addSample(b, mdps(0.003f + 0.01f * n.next()));
     CHECK(c.status() == Status::Ok);
     CHECK(fabsf(c.biasDps() - 0.003f) < 0.002f);
+    CHECK(c.residualDriftDpm() > 0.0f);
   }
   SUBCASE("abort") {
-    c.start(0);
+    c.start(0, 0.005f, kK);
     c.abort();
     CHECK(c.status() == Status::Aborted);
+    CHECK(c.residualDriftDpm() == 0.0f);
   }
 }
 
 TEST_CASE("ZeroRateUpdate: only while stationary, after settling, on quiet blocks") {
   ZeroRateUpdate z;
+  RateBlock b;
   float bias = 1.0f;
+  const uint16_t len = 100;  // 0.5 s at 200 Hz
   Lcg n;
-  for (int i = 0; i < 1000; ++i) CHECK(!z.addSample(1.2f, 0.005f, bias));  // not stationary
+  auto feed = [&](float r) {
+    if (z.addSample(b, mdps(r), len)) bias += z.endBlock(b, bias, kK, len);
+  };
+  for (int i = 0; i < 1000; ++i) feed(1.2f);  // not stationary
   CHECK(bias == 1.0f);
   z.setStationary(true);
-  for (int i = 0; i < 99; ++i) z.addSample(1.2f + 0.05f * n.next(), 0.005f, bias);  // settle 0.5 s
+  for (int i = 0; i < 99; ++i) feed(1.2f + 0.05f * n.next());  // settle 0.5 s
   CHECK(bias == 1.0f);
-  for (int i = 0; i < 200 * 60; ++i) z.addSample(1.2f + 0.05f * n.next(), 0.005f, bias);  // 60 s
+  for (int i = 0; i < 200 * 60; ++i) feed(1.2f + 0.05f * n.next());  // 60 s
   CHECK(bias == doctest::Approx(1.2f).epsilon(0.01));  // 3 time constants of 20 s
   CHECK(z.updates() > 100);
   const float before = bias;
-  for (int i = 0; i < 2000; ++i) z.addSample(5.0f, 0.005f, bias);  // turning: not quiet
-  CHECK(bias == before);
-  CHECK(z.rejected() > 0);
+  // Turning: not quiet. (The block in progress when it starts may still pass with a few turning
+  // samples in it: at most a 0.025 share of its mean offset.)
+  for (int i = 0; i < 2000; ++i) feed(5.0f);
+  CHECK(std::fabs(bias - before) < 0.005f);
+  CHECK(z.rejected() >= 19);
+  const float turned = bias;
+  const uint32_t rejected = z.rejected();
+  for (int i = 0; i < 2000; ++i) feed(before + (i % 2 ? 1.0f : -1.0f));  // vibrating: mean quiet, spread not
+  CHECK(std::fabs(bias - turned) < 0.005f);
+  CHECK(z.rejected() >= rejected + 19);
 }
 
 TEST_CASE("dmpChunkLength: at most 16 bytes, never across a 256-byte bank, covers the image") {

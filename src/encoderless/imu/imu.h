@@ -7,6 +7,7 @@
 #include "dmp_packet.h"
 #include "mpu6050.h"
 #include "mpu6050_registers.h"
+#include "rate_block.h"
 #include "rest_calibration.h"
 #include "yaw_integrator.h"
 #include "zero_rate_update.h"

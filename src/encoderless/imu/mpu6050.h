@@ -38,6 +38,7 @@
 #include "dmp_image.h"
 #include "dmp_packet.h"
 #include "mpu6050_registers.h"
+#include "rate_block.h"
 #include "rest_calibration.h"
 #include "yaw_integrator.h"
 #include "zero_rate_update.h"
@@ -70,6 +71,16 @@ struct Mpu6050Counters {
   uint16_t reinits = 0;      ///< re-initialisations (chip reset, asleep, stalled, repeated bus failures)
 };
 
+namespace mpu6050 {
+/// Deg/s per LSB for FS_SEL 0..3 (a table: no division at run time).
+inline float dpsPerLsb(uint8_t fsSel) {
+  return fsSel == 0 ? 1.0f / 131.0f : fsSel == 1 ? 1.0f / 65.5f : fsSel == 2 ? 1.0f / 32.8f : 1.0f / 16.4f;
+}
+/// DMP mode feeds the calibration and the zero-velocity update in milli-deg/s.
+constexpr float kDmpDpsPerCount = 0.001f;
+inline int16_t be16(const uint8_t* p) { return int16_t(uint16_t(p[0]) << 8 | p[1]); }
+}  // namespace mpu6050
+
 template <typename Bus>
 class Mpu6050 {
  public:
@@ -85,24 +96,18 @@ class Mpu6050 {
   Mpu6050Config& config() { return cfg_; }
   /// Settings used by the next calibrateAtRest().
   RestCalibrationConfig& calibrationConfig() { return cal_.config(); }
-  /// Zero-velocity update settings (take effect at once).
-  void setZeroRateConfig(const ZeroRateUpdateConfig& c) { zupt_.setConfig(c); }
 
   /// Raw-gyro mode. Checks WHO_AM_I, wakes the chip on the Z-gyro PLL clock, sets sample rate, DLPF,
-  /// full scale and the FIFO, and resets yaw and counters. Blocks on about 10 short transfers.
+  /// full scale and the FIFO, and resets yaw and counters. Blocks on about 12 short transfers.
   /// Returns Ok (samples flow after wakeSettleMs), NoDevice, WrongDevice, BusTimeout, BusError,
   /// VerifyFailed (registers did not keep what was written) or InvalidArgument (dlpfCfg > 7).
   Status begin(uint32_t nowUs) {
     if (cfg_.dlpfCfg > 7) return Status::InvalidArgument;
-    Status s = startCommon(nowUs, ImuMode::RawGyro);
-    useItem_ = &rawItemThunk;
-    if (s != Status::Ok) return s;
-    s = configureRaw();
-    if (s != Status::Ok) {
-      state_ = State::Off;
-      return s;
-    }
-    return Status::Ok;
+    dmp_ = nullptr;
+    Status s = startCommon(nowUs);
+    if (s == Status::Ok) s = configureRaw();
+    if (s != Status::Ok) state_ = State::Off;
+    return s;
   }
 
   /// DMP mode with a user-supplied MotionApps image (PROGMEM on AVR; length 1..4096 bytes). Checks
@@ -115,11 +120,9 @@ class Mpu6050 {
     image_ = image;
     imageLength_ = length;
     firmware_ = firmware;
-    Status s = startCommon(nowUs, ImuMode::Dmp);
-    useItem_ = &dmpItemThunk;
-    loadStep_ = &loadStepThunk;
-    if (s != Status::Ok) return s;
-    s = startDmpReset();
+    dmp_ = &dmpHook;  // the only reference to the DMP code: begin() alone does not link it
+    Status s = startCommon(nowUs);
+    if (s == Status::Ok) s = startDmpReset();
     if (s != Status::Ok) {
       state_ = State::Off;
       return s;
@@ -136,38 +139,38 @@ class Mpu6050 {
     const Status s = step();
     // A calibration also times out while the chip is down (no samples reach it).
     if (cal_.running()) cal_.poll(nowUs);
-    if (!calApplied_ && cal_.status() == Status::Ok) applyCalibration();
+    if (calPending_ && cal_.status() == Status::Ok) applyCalibration();
     return s;
   }
 
   /// True once samples (or packets) are being integrated.
   bool isReady() const { return state_ == State::Running; }
-  ImuMode mode() const { return mode_; }
+  ImuMode mode() const { return dmp_ ? ImuMode::Dmp : ImuMode::RawGyro; }
 
   /// Continuous yaw, degrees, CCW positive seen from above (three left turns read 1080).
   float yawDeg() const { return yaw_.yawDeg(); }
   /// Sets the current yaw (deg), e.g. 0 to take the present heading as the reference.
   void setYawDeg(float deg) { yaw_.setYawDeg(deg); }
-  /// Yaw rate (bias and scale corrected), deg/s, mean over the samples of the last update().
+  /// Yaw rate (bias and scale corrected), deg/s, mean over the samples of the last update() that
+  /// had any (one division per call).
   float rateDps() const { return yaw_.rateDps(); }
-  /// DMP mode: pitch and roll of the last packet, degrees; 0 in raw mode.
-  float pitchDeg() const { return pitchDeg_; }
-  float rollDeg() const { return rollDeg_; }
+  /// DMP mode: pitch and roll of the last packet, degrees (0.01 deg steps); 0 in raw mode.
+  float pitchDeg() const { return dmp_ ? float(axisA_) * 0.01f : 0.0f; }
+  float rollDeg() const { return dmp_ ? float(axisB_) * 0.01f : 0.0f; }
   /// Raw mode with fifoAllAxes: last X and Y rates (bias not removed), deg/s; 0 otherwise.
-  float rateXDps() const { return float(rawX_) * invLsb_; }
-  float rateYDps() const { return float(rawY_) * invLsb_; }
+  float rateXDps() const { return dmp_ ? 0.0f : float(axisA_) * dpsPerCount_; }
+  float rateYDps() const { return dmp_ ? 0.0f : float(axisB_) * dpsPerCount_; }
   /// Sensor time per sample (raw) or per DMP packet, s.
   float samplePeriodS() const { return periodS_; }
 
   /// Starts measuring the bias at rest (non-blocking; progress in update()). In DMP mode it waits
   /// for the DMP's start-up transient: the window is accepted only when its drift is within
-  /// 0.5 deg/min (unless calibrationConfig().settledDps says otherwise), timeout at least 60 s.
+  /// 0.5 deg/min (kRestSettledDps), timeout at least 60 s.
   void calibrateAtRest(uint32_t nowUs) {
-    if (mode_ == ImuMode::Dmp)
-      cal_.start(nowUs, cal_.config().settledDps > 0.0f ? cal_.config().settledDps : 0.5f / 60.0f, 60.0f);
-    else
-      cal_.start(nowUs);
-    calApplied_ = false;
+    block_.clear();
+    zupt_.resync();  // the block is the calibration's until it ends
+    cal_.start(nowUs, periodS_, dpsPerCount_, dmp_ != nullptr, dmp_ ? 60.0f : 0.0f);
+    calPending_ = true;
   }
   /// Busy while calibrating, then Ok, Moved (kept moving until the timeout), Timeout (no data or,
   /// in DMP mode, never settled) or Aborted; NotStarted before the first calibrateAtRest().
@@ -178,11 +181,12 @@ class Mpu6050 {
   float biasDps() const { return yaw_.biasDps(); }
   /// Sets the bias (deg/s), e.g. one stored from an earlier calibration.
   void setBiasDps(float b) { yaw_.setBiasDps(b); }
-  /// 1-sigma uncertainty of the last calibration as a drift, deg/min (0 before one succeeded).
-  float residualDriftDpm() const { return residualDpm_; }
+  /// 1-sigma uncertainty of the last calibration as a drift, deg/min (0 unless the last
+  /// calibrateAtRest() succeeded).
+  float residualDriftDpm() const { return cal_.residualDriftDpm(); }
 
   /// The caller's word that the motors are stopped: while true and the rate is quiet, the bias
-  /// follows the gyro slowly (zero-velocity update). Blocks on nothing.
+  /// follows the gyro slowly (zero-velocity update, settings kZupt*). Blocks on nothing.
   void setStationary(bool stationary) { zupt_.setStationary(stationary); }
   bool stationary() const { return zupt_.stationary(); }
   /// Zero-velocity updates applied so far (blocks of quiet rate while stationary).
@@ -201,31 +205,25 @@ class Mpu6050 {
   uint8_t address() const { return addr_; }
 
  private:
-  enum class State : uint8_t { Off, Settling, Running, DmpResetWait, DmpUpload, Failed };
+  enum class State : uint8_t { Off, Settling, Running, DmpStart, DmpResetWait, DmpUpload, Failed };
 
-  // The DMP code is reached only through these pointers, which beginDmp() sets: a sketch that
-  // never calls beginDmp() does not instantiate (or pay flash for) the DMP loader and parser.
-  typedef bool (*ItemFn)(Mpu6050&, const uint8_t*);
-  typedef Status (*StepFn)(Mpu6050&);
-  static bool rawItemThunk(Mpu6050& m, const uint8_t* p) { return m.useRawItem(p); }
-  static bool dmpItemThunk(Mpu6050& m, const uint8_t* p) { return m.useDmpItem(p); }
-  static Status loadStepThunk(Mpu6050& m) {
-    return m.state_ == State::DmpResetWait ? m.dmpAfterReset() : m.uploadChunk();
-  }
+  // The DMP code is reached only through this pointer, which beginDmp() sets: a sketch that never
+  // calls beginDmp() does not instantiate (or pay flash for) the DMP loader and parser.
+  // done == nullptr: one loading step; else read and use `take` packets.
+  typedef Status (*DmpFn)(Mpu6050&, uint16_t take, uint16_t* done);
+  static Status dmpHook(Mpu6050& m, uint16_t take, uint16_t* done) { return done ? m.dmpRead(take, *done) : m.dmpStep(); }
 
   Status step() {
     if (state_ == State::Off) return Status::NotStarted;
-    if (state_ == State::Failed) return failStatus_;
+    if (state_ == State::Failed) return Status::VerifyFailed;
     if (backoff_) {
-      if (!reached(now_, retryAtUs_)) return lastError_;
+      if (!reached(now_, nextUs_)) return lastError_;
       backoff_ = false;
     }
     if (needReinit_) return reinit();
-    switch (state_) {
-      case State::Settling: return settle();
-      case State::Running: return poll();
-      default: return loadStep_ ? loadStep_(*this) : Status::NotStarted;
-    }
+    if (state_ == State::Settling) return settle();
+    if (state_ == State::Running) return poll();
+    return dmp_ ? dmp_(*this, 0, nullptr) : Status::NotStarted;
   }
 
   // --- bus access: every failure is counted and starts the back-off ---
@@ -238,105 +236,108 @@ class Mpu6050 {
     lastError_ = s;
     if (consecutiveFailures_ < 255) ++consecutiveFailures_;
     const uint8_t shift = consecutiveFailures_ > 8 ? 7 : uint8_t(consecutiveFailures_ - 1);
-    retryAtUs_ = now_ + (uint32_t(1000) << shift);
+    nextUs_ = now_ + (uint32_t(1000) << shift);  // the state's own deadline is past or irrelevant
     backoff_ = true;
     if (consecutiveFailures_ >= kFailuresBeforeReinit && state_ != State::Off) needReinit_ = true;
     return s;
   }
   Status readRegs(uint8_t reg, uint8_t* buf, uint8_t len) { return noteBus(bus_.read(addr_, reg, buf, len)); }
-  Status writeRegs(uint8_t reg, const uint8_t* buf, uint8_t len) {
-    return noteBus(bus_.write(addr_, reg, buf, len));
-  }
-  Status writeReg(uint8_t reg, uint8_t v) { return writeRegs(reg, &v, 1); }
-
-  // --- start-up ---
-  Status startCommon(uint32_t nowUs, ImuMode mode) {
-    now_ = nowUs;
-    mode_ = mode;
-    state_ = State::Off;
-    counters_ = Mpu6050Counters();
-    lastError_ = Status::Ok;
-    backoff_ = false;
-    needReinit_ = false;
-    fifoSuspect_ = false;
-    consecutiveFailures_ = 0;
-    yaw_.reset(0.0f);
-    pitchDeg_ = rollDeg_ = 0.0f;
-    rawX_ = rawY_ = 0;
-    fresh_ = true;
-    uint8_t id = 0;
-    Status s = bus_.read(addr_, mpu6050::kWhoAmI, &id, 1);
-    if (s != Status::Ok) {
-      ++counters_.busErrors;
-      lastError_ = s == Status::BusNack ? Status::NoDevice : s;
-      return lastError_;
-    }
-    whoAmI_ = id;
-    if (!cfg_.acceptUnknownIdentity && !mpu6050::isKnownWhoAmI(id)) {
-      lastError_ = Status::WrongDevice;
-      return lastError_;
+  Status writeReg(uint8_t reg, uint8_t v) { return noteBus(bus_.write(addr_, reg, &v, 1)); }
+  /// Writes n (register, value) pairs in order; stops at the first failure.
+  Status writePairs(const uint8_t* pairs, uint8_t n) {
+    for (uint8_t i = 0; i < n; ++i, pairs += 2) {
+      const Status s = writeReg(pairs[0], pairs[1]);
+      if (s != Status::Ok) return s;
     }
     return Status::Ok;
   }
 
-  uint8_t userCtrlRun() const {
-    return uint8_t(mpu6050::kUserFifoEn | (mode_ == ImuMode::Dmp ? mpu6050::kUserDmpEn : 0));
+  // --- start-up ---
+  Status startCommon(uint32_t nowUs) {
+    now_ = nowUs;
+    state_ = State::Off;
+    memset(static_cast<void*>(&counters_), 0, sizeof(counters_));  // one call, not a store per field
+    backoff_ = needReinit_ = fifoSuspect_ = false;
+    fresh_ = true;
+    consecutiveFailures_ = 0;
+    yaw_.reset(0.0f);
+    axisA_ = axisB_ = 0;
+    uint8_t id = 0;
+    const Status s = bus_.read(addr_, mpu6050::kWhoAmI, &id, 1);
+    if (s != Status::Ok) {
+      ++counters_.busErrors;
+      return lastError_ = s == Status::BusNack ? Status::NoDevice : s;
+    }
+    whoAmI_ = id;
+    return lastError_ = cfg_.acceptUnknownIdentity || mpu6050::isKnownWhoAmI(id) ? Status::Ok : Status::WrongDevice;
   }
+
+  uint8_t userCtrlRun() const { return uint8_t(mpu6050::kUserFifoEn | (dmp_ ? mpu6050::kUserDmpEn : 0)); }
 
   Status configureRaw() {
     const uint8_t dlpf = cfg_.dlpfCfg;
-    const uint16_t gyroHz = mpu6050::gyroRateHz(dlpf);
+    const bool fast = dlpf == 0 || dlpf == 7;  // 8 kHz gyro rate without the DLPF, else 1 kHz
     const uint16_t want = cfg_.sampleRateHz == 0 ? 1 : cfg_.sampleRateHz;
-    uint32_t div = (uint32_t(gyroHz) + want / 2) / want;
+    uint32_t div = ((fast ? 8000u : 1000u) + want / 2) / want;
     div = div == 0 ? 0 : div - 1;
     if (div > 255) div = 255;
     const uint8_t fsSel = mpu6050::fsSelFor(cfg_.fullScaleDps);
-    periodS_ = float(1 + div) / float(gyroHz);
-    invLsb_ = 1.0f / mpu6050::lsbPerDps(fsSel);
+    setPeriod(uint16_t((1 + div) * (fast ? 1 : 8)));
+    dpsPerCount_ = mpu6050::dpsPerLsb(fsSel);
     itemSize_ = cfg_.fifoAllAxes ? 6 : 2;
-    expectedPwr_ = mpu6050::kClockPllZGyro;
-    expected_[0] = uint8_t(div);
-    expected_[1] = dlpf;
-    expected_[2] = uint8_t(fsSel << 3);
-    Status s = writeReg(mpu6050::kPwrMgmt1, expectedPwr_);  // wake, PLL with Z gyro reference
-    if (s == Status::Ok) s = writeReg(mpu6050::kPwrMgmt2, 0);
-    if (s == Status::Ok) s = writeReg(mpu6050::kUserCtrl, 0);  // DMP and FIFO off while reconfiguring
-    if (s == Status::Ok) s = writeRegs(mpu6050::kSmplrtDiv, expected_, 3);
-    if (s == Status::Ok) s = writeReg(mpu6050::kIntEnable, 0);
-    if (s == Status::Ok)
-      s = writeReg(mpu6050::kFifoEn, cfg_.fifoAllAxes ? uint8_t(mpu6050::kFifoEnXg | mpu6050::kFifoEnYg |
-                                                                 mpu6050::kFifoEnZg)
-                                                       : mpu6050::kFifoEnZg);
-    if (s == Status::Ok) s = writeReg(mpu6050::kUserCtrl, uint8_t(userCtrlRun() | mpu6050::kUserFifoReset));
-    if (s != Status::Ok) return s;
+    Status s = writeConfig(mpu6050::kClockPllZGyro, uint8_t(div), dlpf, fsSel,
+                           cfg_.fifoAllAxes ? uint8_t(mpu6050::kFifoEnXg | mpu6050::kFifoEnYg | mpu6050::kFifoEnZg)
+                                            : mpu6050::kFifoEnZg);
+    if (s == Status::Ok) s = resetFifoCommand();
     bool intact = false;
-    s = configIntact(intact);
+    if (s == Status::Ok) s = configIntact(intact);
     if (s != Status::Ok) return s;
-    if (!intact) {
-      lastError_ = Status::VerifyFailed;
-      return Status::VerifyFailed;
-    }
+    if (!intact) return lastError_ = Status::VerifyFailed;
     state_ = State::Settling;
-    stateUntilUs_ = now_ + uint32_t(cfg_.wakeSettleMs) * 1000u;
+    nextUs_ = now_ + uint32_t(cfg_.wakeSettleMs) * 1000u;
     return Status::Ok;
   }
 
-  /// Reads back power, rate, filter and scale registers and the FIFO/DMP enables.
-  Status configIntact(bool& intact) {
-    uint8_t pwr = 0, uc = 0, c[3] = {0, 0, 0};
-    Status s = readRegs(mpu6050::kPwrMgmt1, &pwr, 1);
-    if (s == Status::Ok) s = readRegs(mpu6050::kSmplrtDiv, c, 3);
-    if (s == Status::Ok) s = readRegs(mpu6050::kUserCtrl, &uc, 1);
-    if (s != Status::Ok) return s;
-    intact = (pwr & (mpu6050::kPwrSleep | mpu6050::kPwrClockMask)) == expectedPwr_ && c[0] == expected_[0] &&
-             (c[1] & 0x07) == (expected_[1] & 0x07) && (c[2] & 0x18) == expected_[2] &&
-             (uc & (mpu6050::kUserFifoEn | mpu6050::kUserDmpEn)) == userCtrlRun();
-    return Status::Ok;
+  /// Wakes the chip on clock `clock` with the DMP and FIFO off, then rate, filter, gyro scale,
+  /// accelerometer +-2 g, no interrupts and the FIFO sources: 4 transfers (the registers are
+  /// contiguous in two runs). Keeps what it wrote for configIntact().
+  Status writeConfig(uint8_t clock, uint8_t div, uint8_t config, uint8_t fsSel, uint8_t fifoEn) {
+    power_[1] = clock;
+    rate_[0] = div;
+    rate_[1] = config;
+    rate_[2] = uint8_t(fsSel << 3);
+    Status s = noteBus(bus_.write(addr_, mpu6050::kUserCtrl, power_, 3));  // USER_CTRL, PWR_MGMT_1, PWR_MGMT_2
+    if (s == Status::Ok) s = noteBus(bus_.write(addr_, mpu6050::kSmplrtDiv, rate_, 4));  // ... ACCEL_CONFIG
+    if (s == Status::Ok) s = writeReg(mpu6050::kIntEnable, 0);
+    if (s == Status::Ok) s = writeReg(mpu6050::kFifoEn, fifoEn);
+    return s;
   }
+
+  /// Sample period in 125 us ticks (the 8 kHz gyro clock).
+  void setPeriod(uint16_t ticks) {
+    periodTicks_ = ticks;
+    periodS_ = float(ticks) * 125e-6f;
+    static_assert(kZuptBlockS == 0.5f, "4000 ticks of 125 us");
+    halfSecond_ = uint16_t(4000u / ticks);  // zero-rate update block (kZuptBlockS)
+  }
+  uint32_t periodUs() const { return uint32_t(periodTicks_) * 125u; }
+
+  /// Reads back power, rate, filter and scale registers and the FIFO/DMP enables (2 transfers).
+  Status configIntact(bool& intact) {
+    uint8_t p[2] = {0, 0}, c[3] = {0, 0, 0};
+    Status s = readRegs(mpu6050::kUserCtrl, p, 2);
+    if (s == Status::Ok) s = readRegs(mpu6050::kSmplrtDiv, c, 3);
+    intact = (p[1] & (mpu6050::kPwrSleep | mpu6050::kPwrClockMask)) == power_[1] && c[0] == rate_[0] &&
+             ((c[1] ^ rate_[1]) & 0x07) == 0 && (c[2] & 0x18) == rate_[2] &&
+             (p[0] & (mpu6050::kUserFifoEn | mpu6050::kUserDmpEn)) == userCtrlRun();
+    return s;
+  }
+
+  Status resetFifoCommand() { return writeReg(mpu6050::kUserCtrl, uint8_t(userCtrlRun() | mpu6050::kUserFifoReset)); }
 
   Status settle() {
-    if (!reached(now_, stateUntilUs_)) return Status::Busy;
-    const Status s = writeReg(mpu6050::kUserCtrl, uint8_t(userCtrlRun() | mpu6050::kUserFifoReset));
+    if (!reached(now_, nextUs_)) return Status::Busy;
+    const Status s = resetFifoCommand();
     if (s != Status::Ok) return s;
     startRunning();
     return Status::NoData;
@@ -350,66 +351,69 @@ class Mpu6050 {
       fillGap(true);  // after a re-initialisation even the DMP lost its reference
     }
     state_ = State::Running;
-    lastDataUs_ = now_;
-    lastCheckUs_ = now_;
+    nextUs_ = now_ + uint32_t(cfg_.configCheckMs) * 1000u;
     havePrevYaw_ = false;
     dmpGapS_ = 0.0f;
   }
 
   Status reinit() {
     needReinit_ = false;
-    const Status s = mode_ == ImuMode::RawGyro ? configureRaw() : startDmpReset();
+    Status s;
+    if (dmp_) {
+      state_ = State::DmpStart;
+      s = dmp_(*this, 0, nullptr);
+    } else {
+      s = configureRaw();
+    }
     if (s != Status::Ok) {
       needReinit_ = true;
       if (!backoff_) {  // not a bus failure (e.g. registers did not stick): still do not hammer
         backoff_ = true;
-        retryAtUs_ = now_ + 10000u;
+        nextUs_ = now_ + 10000u;
       }
       return s;
     }
     ++counters_.reinits;
-    lastError_ = Status::DeviceReset;
-    return Status::DeviceReset;
+    return lastError_ = Status::DeviceReset;
   }
 
-  // --- DMP loading ---
+  // --- DMP loading (reached only through dmp_) ---
+  Status dmpStep() {
+    if (state_ == State::DmpStart) return startDmpReset();
+    if (state_ == State::DmpResetWait) return dmpAfterReset();
+    return uploadChunk();
+  }
+
   Status startDmpReset() {
     const Status s = writeReg(mpu6050::kPwrMgmt1, mpu6050::kPwrDeviceReset);
     if (s != Status::Ok) return s;
     state_ = State::DmpResetWait;
-    stateUntilUs_ = now_ + kDeviceResetWaitUs;
+    nextUs_ = now_ + kDeviceResetWaitUs;
     signalResetDone_ = false;
     return Status::Ok;
   }
 
   Status dmpAfterReset() {
-    if (!reached(now_, stateUntilUs_)) return Status::Busy;
+    if (!reached(now_, nextUs_)) return Status::Busy;
     const bool v20 = firmware_ == DmpFirmware::MotionApps20;
     if (!v20 && !signalResetDone_) {
       // 6.12 loaders reset the signal paths and wait again before configuring.
       const Status s = writeReg(mpu6050::kUserCtrl, 0x07);
       if (s != Status::Ok) return s;
       signalResetDone_ = true;
-      stateUntilUs_ = now_ + kDeviceResetWaitUs;
+      nextUs_ = now_ + kDeviceResetWaitUs;
       return Status::Busy;
     }
-    expectedPwr_ = v20 ? mpu6050::kClockPllZGyro : mpu6050::kClockPllXGyro;
-    expected_[0] = 4;                      // 200 Hz sampling, which the DMP expects
-    expected_[1] = v20 ? 0x0B : 0x01;      // 2.0: EXT_SYNC on TEMP_OUT_L, DLPF 42 Hz; 6.12: DLPF 188 Hz
-    expected_[2] = uint8_t(3 << 3);        // +-2000 deg/s
-    periodS_ = v20 ? float(1 + cfg_.dmpRateDivider) / 200.0f : 0.01f;
-    invLsb_ = 1.0f / mpu6050::lsbPerDps(3);
+    setPeriod(v20 ? uint16_t(40 * (1 + cfg_.dmpRateDivider)) : 80);
+    dpsPerCount_ = mpu6050::kDmpDpsPerCount;
     itemSize_ = dmpPacketSize(firmware_);
-    Status s = writeReg(mpu6050::kPwrMgmt1, expectedPwr_);
-    if (s == Status::Ok) s = writeReg(mpu6050::kPwrMgmt2, 0);
-    if (s == Status::Ok) s = writeReg(mpu6050::kIntEnable, 0);
-    if (s == Status::Ok) s = writeReg(mpu6050::kFifoEn, 0);  // the DMP alone feeds the FIFO
-    if (s == Status::Ok) s = writeReg(mpu6050::kAccelConfig, 0);
-    if (s == Status::Ok) s = writeRegs(mpu6050::kSmplrtDiv, expected_, 3);
+    // 200 Hz sampling, which the DMP expects; 2.0: EXT_SYNC on TEMP_OUT_L, DLPF 42 Hz; 6.12: DLPF
+    // 188 Hz; +-2000 deg/s; the DMP alone feeds the FIFO.
+    const Status s = writeConfig(v20 ? mpu6050::kClockPllZGyro : mpu6050::kClockPllXGyro, 4, v20 ? 0x0B : 0x01, 3, 0);
     if (s != Status::Ok) return s;
     state_ = State::DmpUpload;
     uploadPos_ = 0;
-    verifyRetries_ = 0;
+    verifyRetry_ = false;
     return Status::Busy;
   }
 
@@ -417,9 +421,9 @@ class Mpu6050 {
   Status writeMemory(uint16_t memAddr, const uint8_t* data, uint8_t n, bool& ok) {
     const uint8_t sel[2] = {uint8_t(memAddr >> 8), uint8_t(memAddr & 0xFF)};
     uint8_t back[mpu6050::kDmpChunkSize];
-    Status s = writeRegs(mpu6050::kBankSel, sel, 2);
-    if (s == Status::Ok) s = writeRegs(mpu6050::kMemRw, data, n);
-    if (s == Status::Ok) s = writeRegs(mpu6050::kBankSel, sel, 2);
+    Status s = noteBus(bus_.write(addr_, mpu6050::kBankSel, sel, 2));
+    if (s == Status::Ok) s = noteBus(bus_.write(addr_, mpu6050::kMemRw, data, n));
+    if (s == Status::Ok) s = noteBus(bus_.write(addr_, mpu6050::kBankSel, sel, 2));
     if (s == Status::Ok) s = readRegs(mpu6050::kMemRw, back, n);
     ok = s == Status::Ok && memcmp(back, data, n) == 0;
     return s;
@@ -427,16 +431,15 @@ class Mpu6050 {
 
   Status verifyOutcome(bool ok) {
     if (ok) {
-      verifyRetries_ = 0;
+      verifyRetry_ = false;
       return Status::Ok;
     }
-    if (verifyRetries_ < 1) {
-      ++verifyRetries_;
+    if (!verifyRetry_) {
+      verifyRetry_ = true;
       return Status::Busy;  // the same chunk again on the next call
     }
     state_ = State::Failed;
-    failStatus_ = lastError_ = Status::VerifyFailed;
-    return Status::VerifyFailed;
+    return lastError_ = Status::VerifyFailed;
   }
 
   Status uploadChunk() {
@@ -464,22 +467,21 @@ class Mpu6050 {
       const Status v = verifyOutcome(ok);
       if (v != Status::Ok) return v;
       const uint8_t motion[4] = {2, 80, 156, 0};  // MOT_THR, MOT_DUR, ZRMOT_THR, ZRMOT_DUR as MotionApps 2.0
-      s = writeRegs(mpu6050::kMotThr, motion, 4);
+      s = noteBus(bus_.write(addr_, mpu6050::kMotThr, motion, 4));
     }
     const uint16_t start = dmpStartAddress(firmware_);
     const uint8_t startBytes[2] = {uint8_t(start >> 8), uint8_t(start & 0xFF)};
-    if (s == Status::Ok) s = writeRegs(mpu6050::kDmpCfg1, startBytes, 2);
+    if (s == Status::Ok) s = noteBus(bus_.write(addr_, mpu6050::kDmpCfg1, startBytes, 2));
     if (s == Status::Ok)
       s = writeReg(mpu6050::kUserCtrl,
                    uint8_t(mpu6050::kUserFifoEn | mpu6050::kUserDmpReset | mpu6050::kUserFifoReset));
-    if (s == Status::Ok) s = writeReg(mpu6050::kUserCtrl, uint8_t(userCtrlRun() | mpu6050::kUserFifoReset));
+    if (s == Status::Ok) s = resetFifoCommand();
     if (s != Status::Ok) return s;
     startRunning();
     return Status::NoData;
   }
 
   // --- running ---
-  uint32_t periodUs() const { return uint32_t(periodS_ * 1e6f + 0.5f); }
   uint32_t noDataUs() const {
     const uint32_t a = uint32_t(cfg_.noDataTimeoutMs) * 1000u, b = 5u * periodUs();
     return a > b ? a : b;
@@ -490,24 +492,22 @@ class Mpu6050 {
   void fillGap(bool withRate) {
     const uint32_t gapUs = elapsedUs(now_, lastSampleHostUs_);
     lastSampleHostUs_ = now_;
+    const float gapS = float(gapUs) * 1e-6f;
     if (withRate)
-      yaw_.fillGap(float(gapUs) * 1e-6f);
+      yaw_.fillGap(gapS);
     else
-      dmpGapS_ += float(gapUs) * 1e-6f;
-    counters_.lostSamples += gapUs / (periodUs() ? periodUs() : 1);
+      dmpGapS_ += gapS;
+    counters_.lostSamples += gapUs / periodUs();
     counters_.lostMs += (gapUs + 500u) / 1000u;
   }
 
   Status resetFifo() {
     ++counters_.fifoResets;
     lastError_ = Status::FifoOverflow;
-    const Status s = writeReg(mpu6050::kUserCtrl, uint8_t(userCtrlRun() | mpu6050::kUserFifoReset));
-    if (s != Status::Ok) {
-      fifoSuspect_ = true;  // try again next time
-      return s;
-    }
-    fifoSuspect_ = false;
-    fillGap(mode_ == ImuMode::RawGyro || !havePrevYaw_);
+    const Status s = resetFifoCommand();
+    fifoSuspect_ = s != Status::Ok;  // if so, try again next time
+    if (fifoSuspect_) return s;
+    fillGap(!dmp_ || !havePrevYaw_);
     return Status::FifoOverflow;
   }
 
@@ -520,96 +520,138 @@ class Mpu6050 {
 
   Status poll() {
     if (fifoSuspect_) return resetFifo();
-    if (cfg_.configCheckMs && elapsedUs(now_, lastCheckUs_) >= uint32_t(cfg_.configCheckMs) * 1000u) {
-      lastCheckUs_ = now_;
+    Status s;
+    if (cfg_.configCheckMs && reached(now_, nextUs_)) {
+      nextUs_ = now_ + uint32_t(cfg_.configCheckMs) * 1000u;
       bool intact = true;
-      const Status s = configIntact(intact);
+      s = configIntact(intact);
       if (s != Status::Ok) return s;
       if (!intact) return reinit();
     }
     uint16_t count = 0;
-    Status s = readCount(count);
+    s = readCount(count);
     if (s != Status::Ok) return s;
-    if (count == 0) {
-      if (elapsedUs(now_, lastDataUs_) > noDataUs()) return reinit();
-      return Status::NoData;
-    }
-    lastDataUs_ = now_;
-    uint8_t st = 0;
-    s = readRegs(mpu6050::kIntStatus, &st, 1);
+    if (count == 0) return elapsedUs(now_, lastSampleHostUs_) > noDataUs() ? reinit() : Status::NoData;
+    s = checkFifo(count);
     if (s != Status::Ok) return s;
-    if ((st & mpu6050::kIntFifoOverflow) || count >= mpu6050::kFifoSize) return resetFifo();
-    if (count % itemSize_ != 0) {
-      s = readCount(count);  // a second look: the chip may have been writing a packet
-      if (s != Status::Ok) return s;
-      if (count % itemSize_ != 0 || count >= mpu6050::kFifoSize) return resetFifo();
-    }
-    const uint16_t available = count / itemSize_;
-    uint16_t take = cfg_.maxFifoBytesPerUpdate / itemSize_;
+    const uint8_t size = itemSize_;
+    const uint16_t available = count / size;
+    uint16_t take = cfg_.maxFifoBytesPerUpdate / size;
     if (take == 0) take = 1;
     if (take > available) take = available;
-    uint16_t bytes = uint16_t(take * itemSize_);
-    uint8_t buf[kMaxTransferBytes];
-    uint8_t item[mpu6050::kDmpPacketSize20];
-    uint8_t pos = 0;
     uint16_t done = 0;
-    while (bytes > 0) {
-      const uint8_t n = bytes > kMaxTransferBytes ? kMaxTransferBytes : uint8_t(bytes);
-      s = readRegs(mpu6050::kFifoRw, buf, n);
-      if (s != Status::Ok) {
-        // A NACK before any byte of a packet moved leaves the FIFO aligned; anything else may not.
-        if (pos != 0 || s != Status::BusNack) fifoSuspect_ = true;
-        break;
-      }
-      for (uint8_t i = 0; i < n; ++i) {
-        item[pos++] = buf[i];
-        if (pos < itemSize_) continue;
-        pos = 0;
-        if (!useItem_(*this, item)) {
-          endBatch(available, done);
-          return resetFifo();
-        }
-        ++done;
-      }
-      bytes = uint16_t(bytes - n);
-    }
-    endBatch(available, done);
+    s = dmp_ ? dmp_(*this, take, &done) : readRaw(take, done);
+    if (done > 0) lastSampleHostUs_ = now_ - uint32_t(available - done) * periodUs();
+    if (s == Status::FifoOverflow) return resetFifo();  // a DMP packet that cannot be one: misaligned
     if (s != Status::Ok) return s;
     return done > 0 ? Status::Ok : Status::NoData;
   }
 
-  void endBatch(uint16_t available, uint16_t done) {
-    yaw_.endBatch();
-    const uint32_t left = uint32_t(available - done) * periodUs();
-    if (done > 0) lastSampleHostUs_ = now_ - left;
-  }
-
-  /// One raw FIFO sample (Z, or X Y Z).
-  bool useRawItem(const uint8_t* p) {
-    if (itemSize_ == 6) {
-      rawX_ = int16_t(uint16_t(p[0]) << 8 | p[1]);
-      rawY_ = int16_t(uint16_t(p[2]) << 8 | p[3]);
+  /// INT_STATUS overflow bit, a full FIFO, or a count that is not a whole number of items (looked at
+  /// twice: the chip may have been writing one) -> FIFO reset. Ok if the FIFO can be read.
+  Status checkFifo(uint16_t& count) {
+    uint8_t st = 0;
+    Status s = readRegs(mpu6050::kIntStatus, &st, 1);
+    if (s != Status::Ok) return s;
+    bool bad = (st & mpu6050::kIntFifoOverflow) || count >= mpu6050::kFifoSize;
+    if (!bad && count % itemSize_ != 0) {
+      s = readCount(count);
+      if (s != Status::Ok) return s;
+      bad = count % itemSize_ != 0 || count >= mpu6050::kFifoSize;
     }
-    const uint8_t z = uint8_t(itemSize_ - 2);
-    const int16_t raw = int16_t(uint16_t(p[z]) << 8 | p[z + 1]);
-    feed(float(raw) * invLsb_ * periodS_, periodS_, true);
-    return true;
+    return bad ? resetFifo() : Status::Ok;
   }
 
-  /// One DMP packet; false if it cannot be a valid packet (misaligned).
-  bool useDmpItem(const uint8_t* p) {
+  /// Reads `take` raw samples in transfers of whole samples and integrates their sum at once.
+  Status readRaw(uint16_t take, uint16_t& done) {
+    const uint8_t size = itemSize_, chunk = size == 6 ? 30 : 32;
+    uint16_t bytes = uint16_t(take * size);
+    uint8_t buf[kMaxTransferBytes];
+    int32_t sum = 0;
+    Status s = Status::Ok;
+    while (bytes > 0) {
+      const uint8_t n = bytes > chunk ? chunk : uint8_t(bytes);
+      s = readRegs(mpu6050::kFifoRw, buf, n);
+      if (s != Status::Ok) {
+        // A NACK moves no byte and leaves the FIFO aligned; a timeout may have moved some.
+        if (s != Status::BusNack) fifoSuspect_ = true;
+        break;
+      }
+      for (uint8_t i = 0; i < n; i = uint8_t(i + size)) {
+        sum += rawSample(buf + i);
+        ++done;
+      }
+      bytes = uint16_t(bytes - n);
+    }
+    if (done > 0) {
+      yaw_.addDelta(float(sum) * dpsPerCount_ * periodS_, float(done) * periodS_);
+      counters_.samples += done;
+    }
+    return s;
+  }
+
+  /// DMP mode: reads `take` packets (they straddle transfers) and uses each. FifoOverflow if one is
+  /// not a valid packet.
+  Status dmpRead(uint16_t take, uint16_t& done) {
+    const uint8_t size = itemSize_;
+    uint16_t bytes = uint16_t(take * size);
+    uint8_t buf[kMaxTransferBytes], item[mpu6050::kDmpPacketSize20];
+    uint8_t pos = 0;
+    while (bytes > 0) {
+      const uint8_t n = bytes > kMaxTransferBytes ? kMaxTransferBytes : uint8_t(bytes);
+      const Status s = readRegs(mpu6050::kFifoRw, buf, n);
+      if (s != Status::Ok) {
+        // A NACK before any byte of a packet moved leaves the FIFO aligned; anything else may not.
+        if (pos != 0 || s != Status::BusNack) fifoSuspect_ = true;
+        return s;
+      }
+      for (uint8_t i = 0; i < n; ++i) {
+        item[pos++] = buf[i];
+        if (pos < size) continue;
+        pos = 0;
+        if (dmpPacket(item) != Status::Ok) return Status::FifoOverflow;
+        ++done;
+      }
+      bytes = uint16_t(bytes - n);
+    }
+    return Status::Ok;
+  }
+
+  /// One raw FIFO sample (Z, or X Y Z): its Z counts; feeds the calibration or the zero-rate update.
+  int16_t rawSample(const uint8_t* p) {
+    if (itemSize_ == 6) {
+      axisA_ = mpu6050::be16(p);
+      axisB_ = mpu6050::be16(p + 2);
+      p += 4;
+    }
+    const int16_t z = mpu6050::be16(p);
+    restSample(z);
+    return z;
+  }
+
+  /// One rate sample in counts for whichever bias estimate runs (at most one does).
+  void restSample(int16_t counts) {
+    if (cal_.running())
+      cal_.addSample(block_, counts);
+    else if (zupt_.addSample(block_, counts, halfSecond_))
+      yaw_.setBiasDps(yaw_.biasDps() + zupt_.endBlock(block_, yaw_.biasDps(), dpsPerCount_, halfSecond_));
+  }
+
+  /// One DMP packet; FifoOverflow if it cannot be a valid packet (misaligned).
+  Status dmpPacket(const uint8_t* p) {
     Quaternion q;
-    if (!parseDmpQuaternion(p, q)) return false;
+    if (!parseDmpQuaternion(p, q)) return Status::FifoOverflow;
     const float yaw = quaternionYawDeg(q);
-    pitchDeg_ = quaternionPitchDeg(q);
-    rollDeg_ = quaternionRollDeg(q);
+    axisA_ = int16_t(quaternionPitchDeg(q) * 100.0f);
+    axisB_ = int16_t(quaternionRollDeg(q) * 100.0f);
     if (!havePrevYaw_) {  // first packet after the DMP (re)started: only a reference
       havePrevYaw_ = true;
       prevYawDeg_ = yaw;
-      return true;
+      return Status::Ok;
     }
     float delta = wrapDeg180(yaw - prevYawDeg_);
     prevYawDeg_ = yaw;
+    ++counters_.samples;
     if (dmpGapS_ > 0.0f) {
       // Packets were lost: the rotation since the last one may exceed half a turn; the last rate
       // over the lost time picks the turn count.
@@ -617,37 +659,24 @@ class Mpu6050 {
       const float predicted = yaw_.rateDps() * dt;
       delta = predicted + wrapDeg180(delta - predicted);
       dmpGapS_ = 0.0f;
-      feed(delta, dt, false);
-      return true;
+      yaw_.addDelta(delta, dt);
+      return Status::Ok;
     }
-    feed(delta, periodS_, true);
-    return true;
-  }
-
-  /// One increment (deg, bias not removed) over dtS of sensor time; `regular` = one sample period.
-  void feed(float deltaDeg, float dtS, bool regular) {
-    if (regular) {
-      const float rate = deltaDeg / dtS;
-      if (cal_.running()) {
-        cal_.addSample(rate, dtS);
-      } else {
-        float b = yaw_.biasDps();
-        if (zupt_.addSample(rate, dtS, b)) yaw_.setBiasDps(b);
-      }
-    }
-    yaw_.addDelta(deltaDeg, dtS);
-    ++counters_.samples;
+    float c = delta / (periodS_ * mpu6050::kDmpDpsPerCount);
+    if (c > 32767.0f) c = 32767.0f;
+    if (c < -32767.0f) c = -32767.0f;
+    restSample(int16_t(c));
+    yaw_.addDelta(delta, periodS_);
+    return Status::Ok;
   }
 
   void applyCalibration() {
-    calApplied_ = true;
+    calPending_ = false;
     // The accepted window was integrated with the old bias while the robot was still: take that
     // error back out of the yaw.
-    const float old = yaw_.biasDps();
     const float bias = cal_.biasDps();
-    yaw_.adjust(-(bias - old) * cal_.windowS() * yaw_.scale());
+    yaw_.adjust(-(bias - yaw_.biasDps()) * float(cal_.windowSamples()) * periodS_ * yaw_.scale());
     yaw_.setBiasDps(bias);
-    residualDpm_ = cal_.residualDriftDpm();
   }
 
   Bus& bus_;
@@ -656,35 +685,32 @@ class Mpu6050 {
   YawIntegrator yaw_;
   RestCalibration cal_;
   ZeroRateUpdate zupt_;
+  RateBlock block_;  // shared by the calibration and the zero-velocity update (never both at once)
   Mpu6050Counters counters_;
-  ImuMode mode_ = ImuMode::RawGyro;
-  State state_ = State::Off;
-  Status failStatus_ = Status::Ok;
-  Status lastError_ = Status::Ok;
-  uint8_t whoAmI_ = 0;
-  uint8_t itemSize_ = 2;
-  uint8_t expectedPwr_ = 0;
-  uint8_t expected_[3] = {0, 0, 0};
-  uint8_t consecutiveFailures_ = 0;
-  uint8_t verifyRetries_ = 0;
-  bool backoff_ = false, needReinit_ = false, fifoSuspect_ = false, fresh_ = true;
-  bool havePrevYaw_ = false, signalResetDone_ = false, calApplied_ = true;
   float periodS_ = 0.005f;
-  float invLsb_ = 1.0f / 65.5f;
-  float residualDpm_ = 0.0f;
-  float pitchDeg_ = 0.0f, rollDeg_ = 0.0f;
+  float dpsPerCount_ = 1.0f / 65.5f;
   float prevYawDeg_ = 0.0f;
   float dmpGapS_ = 0.0f;
-  int16_t rawX_ = 0, rawY_ = 0;
-  uint32_t now_ = 0, stateUntilUs_ = 0, retryAtUs_ = 0;
-  uint32_t lastSampleHostUs_ = 0, lastDataUs_ = 0, lastCheckUs_ = 0;
-  // DMP image
+  uint32_t now_ = 0;
+  uint32_t nextUs_ = 0;  // deadline of the state: settle or reset wait, next config check, or back-off end
+  uint32_t lastSampleHostUs_ = 0;
   const uint8_t* image_ = nullptr;
+  DmpFn dmp_ = nullptr;
   uint16_t imageLength_ = 0;
   uint16_t uploadPos_ = 0;
+  uint16_t periodTicks_ = 40;
+  uint16_t halfSecond_ = 100;  // samples per kZuptBlockS
+  int16_t axisA_ = 0, axisB_ = 0;  // raw mode: X and Y counts; DMP mode: pitch and roll, 0.01 deg
+  State state_ = State::Off;
+  Status lastError_ = Status::Ok;
   DmpFirmware firmware_ = DmpFirmware::MotionApps20;
-  ItemFn useItem_ = nullptr;
-  StepFn loadStep_ = nullptr;
+  uint8_t whoAmI_ = 0;
+  uint8_t itemSize_ = 2;
+  uint8_t power_[3] = {0, 0, 0};    // USER_CTRL 0, PWR_MGMT_1 clock, PWR_MGMT_2 0 as written
+  uint8_t rate_[4] = {0, 0, 0, 0};  // SMPLRT_DIV, CONFIG, GYRO_CONFIG, ACCEL_CONFIG 0 as written
+  uint8_t consecutiveFailures_ = 0;
+  bool backoff_ = false, needReinit_ = false, fifoSuspect_ = false, fresh_ = true;
+  bool havePrevYaw_ = false, signalResetDone_ = false, verifyRetry_ = false, calPending_ = false;
 };
 
 }  // namespace encoderless

@@ -1,86 +1,85 @@
 // Zero-velocity update: while the caller says the motors are stopped and the gyro agrees (the rate
 // is quiet), the bias estimate follows the measured rate slowly, as the DMP does internally. Works
-// on blocks of sensor time; a block is used only if its mean is within quietDps of the current bias
-// and its sample spread is small, so a robot that is pushed or still coasting does not corrupt it.
+// on blocks of sensor time; a block is used only if its mean is within kZuptQuietDps of the current
+// bias and its sample spread is small, so a robot that is pushed or still coasting does not corrupt
+// it. Samples are integer counts summed in a RateBlock; the floats are taken once per block.
 #ifndef ENCODERLESS_IMU_ZERO_RATE_UPDATE_H
 #define ENCODERLESS_IMU_ZERO_RATE_UPDATE_H
 
 #include <math.h>
 #include <stdint.h>
 
+#include "rate_block.h"
+
 namespace encoderless {
 
-struct ZeroRateUpdateConfig {
-  float settleS = 0.5f;    ///< sensor time ignored after the motors stop (coasting), s
-  float blockS = 0.5f;     ///< block length, s
-  float quietDps = 0.5f;   ///< |block mean - bias| must be below this, deg/s
-  float maxStdDps = 0.5f;  ///< block sample standard deviation must be below this, deg/s
-  float tauS = 20.0f;      ///< time constant of the bias update, s (longer = less noise, slower)
-};
+/// Zero-velocity update settings (constants: nobody tuned them, and they cost no RAM).
+constexpr float kZuptBlockS = 0.5f;     ///< block length, s; also the settle time after the motors stop (coasting)
+constexpr float kZuptQuietDps = 0.5f;   ///< |block mean - bias| must be below this, deg/s
+constexpr float kZuptMaxStdDps = 0.5f;  ///< block sample standard deviation must be below this, deg/s
+constexpr float kZuptTauS = 20.0f;      ///< time constant of the bias update, s (longer = less noise, slower)
 
 class ZeroRateUpdate {
  public:
-  void setConfig(const ZeroRateUpdateConfig& c) { cfg_ = c; }
-  const ZeroRateUpdateConfig& config() const { return cfg_; }
-
   /// The caller's word that nothing drives the robot. Setting it (again) restarts the settle time.
   void setStationary(bool s) {
-    if (s && !stationary_) {
-      settledS_ = 0.0f;
-      clearBlock();
-    }
+    if (s && !stationary_) resync();
     stationary_ = s;
   }
   bool stationary() const { return stationary_; }
+  /// Starts over with the settle time (the shared block was used by something else meanwhile).
+  void resync() { phase_ = kStart; }
 
-  /// One rate sample (deg/s, bias not removed) over dtS s. Returns true when a quiet block just
-  /// ended and bias (deg/s) was moved toward it.
-  bool addSample(float rateDps, float dtS, float& biasDps) {
+  /// One rate sample x (counts, bias not removed) summed in b; blockLen: samples in kZuptBlockS.
+  /// Returns true when a block just filled: then call endBlock(). Integer work only.
+  bool addSample(RateBlock& b, int16_t x, uint16_t blockLen) {
     if (!stationary_) return false;
-    if (settledS_ < cfg_.settleS) {
-      settledS_ += dtS;
-      return false;
+    if (phase_ != kBlock) {
+      if (phase_ == kStart) {
+        left_ = blockLen;
+        phase_ = kSettling;
+      }
+      if (left_ > 0) {
+        --left_;
+        return false;
+      }
+      phase_ = kBlock;
+      b.clear();
+      left_ = blockLen;
     }
-    const float d = rateDps - biasDps;
-    sum_ += d;
-    sumSq_ += d * d;
-    ++n_;
-    blockS_ += dtS;
-    if (blockS_ < cfg_.blockS) return false;
-    const float mean = sum_ / float(n_);
-    float var = sumSq_ / float(n_) - mean * mean;
-    if (var < 0.0f) var = 0.0f;
-    const float used = blockS_;
-    clearBlock();
-    if (fabsf(mean) >= cfg_.quietDps || sqrtf(var) >= cfg_.maxStdDps) {
-      ++rejected_;
-      return false;
-    }
-    float k = used / cfg_.tauS;
-    if (k > 1.0f) k = 1.0f;
-    biasDps += mean * k;
-    ++updates_;
-    return true;
+    if (b.n == 0) b.ref = x;  // deviations from the block's first sample keep the float variance exact
+    b.add(x);
+    return --left_ == 0;
   }
 
-  /// Blocks used / rejected so far.
+  /// Judges the block that just filled (dpsPerCount > 0 deg/s per count) against biasDps and starts
+  /// the next. Returns the bias correction, deg/s: 0 if the block was not quiet.
+  float endBlock(RateBlock& b, float biasDps, float dpsPerCount, uint16_t blockLen) {
+    float m, v;
+    b.stats(m, v);
+    b.clear();
+    left_ = blockLen;
+    const float meanDps = (m + float(b.ref)) * dpsPerCount - biasDps;
+    if (fabsf(meanDps) >= kZuptQuietDps || v * dpsPerCount * dpsPerCount >= kZuptMaxStdDps * kZuptMaxStdDps) {
+      if (rejected_ < 0xFFFF) ++rejected_;
+      return 0.0f;
+    }
+    ++updates_;
+    return meanDps * (kZuptBlockS / kZuptTauS);
+  }
+
+  /// Blocks used / rejected (saturates at 65535) so far.
   uint32_t updates() const { return updates_; }
   uint32_t rejected() const { return rejected_; }
 
  private:
-  void clearBlock() {
-    sum_ = 0.0f;
-    sumSq_ = 0.0f;
-    n_ = 0;
-    blockS_ = 0.0f;
-  }
+  enum : uint8_t { kStart, kSettling, kBlock };
 
-  ZeroRateUpdateConfig cfg_;
+  uint32_t updates_ = 0;
+  uint16_t rejected_ = 0;
+  uint16_t left_ = 0;  // samples left in the settle time or the block
+  uint8_t phase_ = kStart;
   bool stationary_ = false;
-  float settledS_ = 0.0f;
-  float sum_ = 0.0f, sumSq_ = 0.0f, blockS_ = 0.0f;
-  uint16_t n_ = 0;
-  uint32_t updates_ = 0, rejected_ = 0;
 };
 
 }  // namespace encoderless

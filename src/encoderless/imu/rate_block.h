@@ -1,0 +1,42 @@
+// Sums of integer rate samples (gyro LSB, or milli-deg/s in DMP mode) relative to a reference, for
+// the block statistics of the rest calibration and the zero-velocity update. Integer sums cost two
+// additions and one 16x16 multiplication per sample on the AVR, where float statistics cost several
+// library calls per sample; the floats are taken once per block.
+#ifndef ENCODERLESS_IMU_RATE_BLOCK_H
+#define ENCODERLESS_IMU_RATE_BLOCK_H
+
+#include <stdint.h>
+
+namespace encoderless {
+
+struct RateBlock {
+  int32_t sum = 0;     ///< of (x - ref)
+  uint32_t sumSq = 0;  ///< of (x - ref)^2, saturating (a saturated block reads as moving)
+  uint16_t n = 0;      ///< samples
+  int16_t ref = 0;     ///< reference the deviations are taken from (keeps float variance exact)
+
+  void clear() {
+    sum = 0;
+    sumSq = 0;
+    n = 0;
+  }
+  void add(int16_t x) {
+    const int32_t d = int32_t(x) - ref;
+    sum += d;
+    const uint16_t a = uint16_t(d < 0 ? -d : d);  // |d| <= 65535
+    const uint32_t s = sumSq + uint32_t(a) * a;
+    sumSq = s < sumSq ? 0xFFFFFFFFu : s;
+    ++n;
+  }
+  /// Mean (counts, of x - ref) and population variance (counts^2, never negative); n must be > 0.
+  void stats(float& mean, float& variance) const {
+    const float inv = 1.0f / float(n);
+    mean = float(sum) * inv;
+    const float v = float(sumSq) * inv - mean * mean;
+    variance = v > 0.0f ? v : 0.0f;
+  }
+};
+
+}  // namespace encoderless
+
+#endif  // ENCODERLESS_IMU_RATE_BLOCK_H
