@@ -27,7 +27,7 @@ class Robot {
 
   /// The parts use the seams given here; nothing is touched until begin().
   constexpr Robot(Bus& bus, LeftServo& left, RightServo& right, Analog& irInput, uint8_t imuAddress = 0x68)
-      : imu(bus, imuAddress), motors(left, right), ir(irInput), motion(motors), left_(left), right_(right) {}
+      : imu(bus, imuAddress), motors(left, right), ir(irInput), motion(motors) {}
 
   /// Start the gyro (raw-gyro mode), the IR ranger and the planner. Returns the gyro's status
   /// (NoDevice, WrongDevice, a bus status...); the robot must not move unless it is Ok.
@@ -64,17 +64,13 @@ class Robot {
   }
 
   float yawDeg() const { return imu.yawDeg(); }
-  LeftServo& leftServo() { return left_; }
-  RightServo& rightServo() { return right_; }
+  LeftServo& leftServo() { return motors.leftServo(); }
+  RightServo& rightServo() { return motors.rightServo(); }
 
   Mpu6050<Bus> imu;
   Motors motors;
   SharpIr<Analog> ir;
   MotionPlanner<Motors> motion;
-
- private:
-  LeftServo& left_;
-  RightServo& right_;
 };
 
 }  // namespace encoderless

@@ -102,38 +102,32 @@ class WireBusT {
   /// Returns Ok, BusNack, BusTimeout or BusError; buf is partly written on failure.
   Status read(uint8_t addr7, uint8_t reg, uint8_t* buf, uint8_t len) {
     detail::wireClearTimeout(wire_, TimeoutTag());
-    if (len == 0) return selectRegister(addr7, reg, true);
-    uint8_t done = 0;
-    while (done < len) {
-      uint8_t n = uint8_t(len - done);
-      if (n > kReadChunk) n = kReadChunk;
-      const Status s = selectRegister(addr7, reg, false);
-      if (s != Status::Ok) return s;
+    for (;;) {
+      const uint8_t n = len < kReadChunk ? len : kReadChunk;
+      const Status s = transmit(addr7, reg, buf, 0, n == 0);
+      if (s != Status::Ok || n == 0) return s;
       const uint8_t got = uint8_t(wire_.requestFrom(addr7, n));
       uint8_t i = 0;
-      while (i < got && i < n && wire_.available() > 0) buf[done + i++] = uint8_t(wire_.read());
+      while (i < got && i < n && wire_.available() > 0) buf[i++] = uint8_t(wire_.read());
       if (i < n) return fail(timedOut() ? Status::BusTimeout : (i == 0 ? Status::BusNack : Status::BusError));
-      done = uint8_t(done + n);
+      buf += n;
+      len = uint8_t(len - n);
+      if (len == 0) return Status::Ok;
     }
-    return Status::Ok;
   }
 
   /// Writes len bytes to register reg of device addr7, register byte + up to 31 data bytes per
   /// transaction. Returns Ok, BusNack, BusTimeout or BusError (chunks before the failure were written).
   Status write(uint8_t addr7, uint8_t reg, const uint8_t* buf, uint8_t len) {
     detail::wireClearTimeout(wire_, TimeoutTag());
-    uint8_t done = 0;
-    do {
-      uint8_t n = uint8_t(len - done);
-      if (n > kWriteChunk) n = kWriteChunk;
-      wire_.beginTransmission(addr7);
-      wire_.write(reg);
-      for (uint8_t i = 0; i < n; ++i) wire_.write(buf[done + i]);
-      const Status s = endStatus(wire_.endTransmission(uint8_t(1)));
-      if (s != Status::Ok) return fail(s);
-      done = uint8_t(done + n);
-    } while (done < len);
-    return Status::Ok;
+    for (;;) {
+      const uint8_t n = len < kWriteChunk ? len : kWriteChunk;
+      const Status s = transmit(addr7, reg, buf, n, true);
+      if (s != Status::Ok) return s;
+      buf += n;
+      len = uint8_t(len - n);
+      if (len == 0) return Status::Ok;
+    }
   }
 
   /// Failed transfers since start-up (wraps at 65535).
@@ -141,9 +135,12 @@ class WireBusT {
   WireT& wire() { return wire_; }
 
  private:
-  Status selectRegister(uint8_t addr7, uint8_t reg, bool stop) {
+  // One transaction: the register byte, then n data bytes; a repeated start instead of a stop
+  // when stop is false (a read follows).
+  Status transmit(uint8_t addr7, uint8_t reg, const uint8_t* data, uint8_t n, bool stop) {
     wire_.beginTransmission(addr7);
     wire_.write(reg);
+    for (uint8_t i = 0; i < n; ++i) wire_.write(data[i]);
     return fail(endStatus(wire_.endTransmission(uint8_t(stop ? 1 : 0))));
   }
   Status endStatus(uint8_t code) {

@@ -68,7 +68,12 @@ class MotionPlanner {
   /// Heading PID gains (error in deg, output in deg/s), e.g. from the auto-tuner.
   void setHeadingGains(const PidGains& g) { pid_.setGains(g); }
   const PidGains& headingGains() const { return pid_.gains(); }
-  void setConfig(const PlannerConfig& c) { cfg_ = c; }
+  /// A non-positive accelCmS2 means no ramps (stored as 1e6 cm/s^2), a negative rateFilterS none.
+  void setConfig(const PlannerConfig& c) {
+    cfg_ = c;
+    if (!(cfg_.accelCmS2 > 0.0f)) cfg_.accelCmS2 = 1e6f;
+    if (!(cfg_.rateFilterS > 0.0f)) cfg_.rateFilterS = 0.0f;
+  }
   const PlannerConfig& config() const { return cfg_; }
 
   /// Take the current yaw (deg) as the heading target and forget any queued motion.
@@ -127,22 +132,26 @@ class MotionPlanner {
     if (!st_.begun) begin(nowUs, yawDeg);
     const float dtS = elapsedS(nowUs, st_.lastUs);
     if (dtS < cfg_.controlPeriodS) return isDone() ? st_.status : Status::Busy;
-    st_.lastUs = nowUs;
-    if (dtS > 0.0f) {
+    if (nowUs != st_.lastUs) {
       // Low-pass of the rate dYaw/dt with time constant tau, one division: the yaw is continuous,
       // so the plain difference is the rotation.
       const float dYaw = yawDeg - st_.lastYaw;
-      st_.rateDps += (dYaw - st_.rateDps * dtS) / (maxOf(cfg_.rateFilterS, 0.0f) + dtS);
+      st_.rateDps += (dYaw - st_.rateDps * dtS) / (cfg_.rateFilterS + dtS);
       // What the wheels were given since the last update moved the robot (ramps included).
       st_.doneCm += absOf(st_.lastSpeedCmS) * dtS;
     }
+    st_.lastUs = nowUs;
     st_.lastYaw = yawDeg;
 
     if (!st_.running && !startNext(nowUs)) return st_.status;
-    const float segS = elapsedS(nowUs, st_.segStartUs);
-    if (segS > st_.timeoutS) return fail(Status::Timeout);
-
     const SegmentKind k = st_.seg.kind;
+    const bool timed = k == SegmentKind::Drive || k == SegmentKind::Pause;  // ends when its time is up
+    // limitUs is a drive's or pause's duration (0: a drive until stop()), the others' timeout.
+    if (elapsedUs(nowUs, st_.segStartUs) >= st_.limitUs && (st_.limitUs != 0 || k != SegmentKind::Drive)) {
+      if (timed) return finish();
+      return fail(Status::Timeout);
+    }
+
     float v = 0.0f, feedForwardDps = 0.0f;  // path speed (signed, cm/s) and yaw feed-forward
     float pidTarget = st_.currentTarget;
     if (k == SegmentKind::Turn) {
@@ -160,23 +169,21 @@ class MotionPlanner {
       if (settling && st_.holdS >= cfg_.turnSettleS) return finish();
       if (stalling && st_.holdS >= cfg_.stallTimeS) return fail(Status::Stalled);
       pidTarget = yawDeg + clamp(togo, -170.0f, 170.0f);
-    } else if (k == SegmentKind::Drive || k == SegmentKind::Pause) {
-      // A drive of duration 0 runs until stop(); a pause of 0 ends at once.
-      if (segS >= st_.seg.durationS && (k == SegmentKind::Pause || st_.seg.durationS > 0.0f)) return finish();
+    } else if (timed) {
       if (k == SegmentKind::Pause) return Status::Busy;
       feedForwardDps = st_.seg.yawRateDps;
       st_.currentTarget += feedForwardDps * dtS;
-      const float dv = accelCmS2() * dtS;
+      const float dv = cfg_.accelCmS2 * dtS;
       v = st_.speedCmS + clamp(st_.seg.speedCmS - st_.speedCmS, -dv, dv);
       pidTarget = st_.currentTarget;
     } else {  // Straight, Arc
-      const float total = absOf(st_.seg.distanceCm);
-      v = rampSpeed(dtS, total - st_.doneCm);
+      const float remainingCm = absOf(st_.seg.distanceCm) - st_.doneCm;
+      v = rampSpeed(dtS, remainingCm);
       // End when the next step would pass the goal by more than it falls short now.
-      if (st_.doneCm + 0.5f * v * dtS >= total) return finish();
+      if (0.5f * v * dtS >= remainingCm) return finish();
       st_.currentTarget = st_.targetDeg + st_.degPerCm * st_.doneCm;
       feedForwardDps = st_.degPerCm * v;
-      if (st_.seg.distanceCm < 0.0f) v = -v;
+      v = __builtin_copysignf(v, st_.seg.distanceCm);
       pidTarget = st_.currentTarget;
     }
     command(v, feedForwardDps, dtS, yawDeg, pidTarget);
@@ -212,7 +219,7 @@ class MotionPlanner {
   };
 
   static bool isPath(SegmentKind k) { return k == SegmentKind::Straight || k == SegmentKind::Arc; }
-  float accelCmS2() const { return cfg_.accelCmS2 > 0.0f ? cfg_.accelCmS2 : 1e6f; }
+  static bool backward(float cm) { return __builtin_signbitf(cm) != 0; }  // a bit test, no float compare
 
   Status pushPath(SegmentKind k, float cm, float cmPerS, float deg, uint8_t n = 1) {
     const float v = absOf(cmPerS);
@@ -272,24 +279,22 @@ class MotionPlanner {
     pid_.setOutputLimit(limit);
     // Timeout = factor x the time the segment should take + a margin. A turn's own part is at
     // half the rate limit plus a second to settle; an arc's turning counts the same way.
-    float expectS = s.durationS;  // Drive, Pause
-    if (k == SegmentKind::Drive) {
-      if (!(expectS > 0.0f)) expectS = 1e37f;  // until stop()
-    } else if (k == SegmentKind::Pause) {
-      halt();
-    } else {
+    float limitS = s.durationS;  // Drive (0: until stop()), Pause
+    if (k == SegmentKind::Pause) halt();
+    if (k != SegmentKind::Drive && k != SegmentKind::Pause) {
       const float v = s.speedCmS;  // 0 for a turn, whose distance is 0 too
-      expectS = total / maxOf(maxOf(v, cfg_.minSpeedCmS), 0.01f) + v / accelCmS2() +
-                absOf(s.headingDeltaDeg) / maxOf(0.5f * limit, 1.0f) + (k == SegmentKind::Turn ? 1.0f : 0.0f);
+      const float expectS = total / maxOf(maxOf(v, cfg_.minSpeedCmS), 0.01f) + v / cfg_.accelCmS2 +
+                            absOf(s.headingDeltaDeg) / maxOf(0.5f * limit, 1.0f) + (k == SegmentKind::Turn ? 1.0f : 0.0f);
+      limitS = cfg_.timeoutFactor * expectS + cfg_.timeoutMarginS;
     }
-    st_.timeoutS = cfg_.timeoutFactor * expectS + cfg_.timeoutMarginS;
+    st_.limitUs = secondsToUs(minOf(limitS, 4000.0f));  // within uint32_t microseconds
     return true;
   }
 
   // Speed along a ramp in, cruise and ramp out to the end of the remaining distance. The square
   // root is only taken on the ramp out.
   ENCODERLESS_PLANNER_NOCLONE float rampSpeed(float dtS, float remainingCm) const {
-    const float a = accelCmS2();
+    const float a = cfg_.accelCmS2;
     float v = st_.seg.speedCmS;
     const float room = 2.0f * a * maxOf(remainingCm, 0.0f);
     if (v * v > room) v = sqrtf(room);
@@ -327,7 +332,7 @@ class MotionPlanner {
     const bool more = peek(next);
     // Keep rolling into a following distance segment the same way round; otherwise stop.
     st_.carry = more && isPath(st_.seg.kind) && isPath(next.kind) &&
-                (st_.seg.distanceCm < 0.0f) == (next.distanceCm < 0.0f);
+                backward(st_.seg.distanceCm) == backward(next.distanceCm);
     if (!st_.carry) halt();
     st_.status = more ? Status::Busy : Status::Ok;
     return st_.status;
@@ -344,7 +349,8 @@ class MotionPlanner {
   struct State {
     Segment seg;
     uint32_t lastUs, segStartUs;
-    float timeoutS, holdS;  // s
+    uint32_t limitUs;  // see update()
+    float holdS;       // s
     // targetDeg: the heading target when idle, and a running segment's start
     float targetDeg, currentTarget, lastYaw, rateDps, degPerCm;  // deg, deg/s, deg/cm
     float doneCm, speedCmS, lastSpeedCmS;                        // cm, cm/s

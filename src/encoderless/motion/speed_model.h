@@ -23,18 +23,21 @@ class SpeedModel {
   /// forward (backward = false) or backward. Points are kept sorted by command. Returns
   /// InvalidArgument for non-positive or non-finite values, QueueFull when kMaxPoints are held.
   Status addPoint(bool backward, float commandRadS, float speedCmS) {
-    if (!isFiniteF(commandRadS) || !isFiniteF(speedCmS) || commandRadS <= 0.0f || speedCmS <= 0.0f)
+    // NaN fails the comparisons; with both positive, the sum is infinite if either is.
+    if (!(commandRadS > 0.0f) || !(speedCmS > 0.0f) || !isFiniteF(commandRadS + speedCmS))
       return Status::InvalidArgument;
     const uint8_t d = backward ? 1 : 0;
     if (count_[d] >= kMaxPoints) return Status::QueueFull;
-    float* p = pt_[d][count_[d]++];  // insertion sort from the end
-    while (p != pt_[d][0] && p[-2] > commandRadS) {
-      p[0] = p[-2];
-      p[1] = p[-1];
-      p -= 2;
+    float* const first = cmd_[d];
+    float* c = first + count_[d];  // insertion sort from the end
+    float* v = spd_[d] + count_[d];
+    ++count_[d];
+    for (; c != first && c[-1] > commandRadS; --c, --v) {
+      *c = c[-1];
+      *v = v[-1];
     }
-    p[0] = commandRadS;
-    p[1] = speedCmS;
+    *c = commandRadS;
+    *v = speedCmS;
     return Status::Ok;
   }
 
@@ -59,31 +62,30 @@ class SpeedModel {
   float commandRadS(float speedCmS) const { return lookup(speedCmS, true); }
 
   /// Point i (0..pointCount-1) of a direction, for reports and storage.
-  float pointCommandRadS(bool backward, uint8_t i) const { return pt_[backward ? 1 : 0][i][0]; }
-  float pointSpeedCmS(bool backward, uint8_t i) const { return pt_[backward ? 1 : 0][i][1]; }
+  float pointCommandRadS(bool backward, uint8_t i) const { return cmd_[backward ? 1 : 0][i]; }
+  float pointSpeedCmS(bool backward, uint8_t i) const { return spd_[backward ? 1 : 0][i]; }
 
  private:
   // y(x) on the polyline (0,0), (x0,y0), ... of the direction of x's sign, x's points ascending,
   // extended past the end; inverse swaps the axes (both are ascending).
   float lookup(float x, bool inverse) const {
     if (!valid() || !isFiniteF(x)) return 0.0f;
-    const uint8_t d = x < 0.0f ? 1 : 0;
-    const uint8_t k = inverse ? 1 : 0;  // column of x in a point (command, speed)
+    const uint8_t d = __builtin_signbitf(x) ? 1 : 0;
+    const float* xs = inverse ? spd_[d] : cmd_[d];
+    const float* ys = inverse ? cmd_[d] : spd_[d];
     const float ax = absOf(x);
-    const float* p = pt_[d][0];
-    const float* end = pt_[d][count_[d] - 1];
-    float x0 = 0.0f, y0 = 0.0f;
-    while (p != end && ax > p[k]) {
-      x0 = p[k];
-      y0 = p[1 - k];
-      p += 2;
-    }
-    const float dx = p[k] - x0;
-    const float y = dx > 0.0f ? y0 + (p[1 - k] - y0) * (ax - x0) / dx : p[1 - k];
+    const uint8_t last = uint8_t(count_[d] - 1);
+    uint8_t i = 0;
+    while (i < last && ax > xs[i]) ++i;
+    const float x0 = i ? xs[i - 1] : 0.0f, y0 = i ? ys[i - 1] : 0.0f;
+    const float dx = xs[i] - x0;
+    const float y = dx > 0.0f ? y0 + (ys[i] - y0) * (ax - x0) / dx : ys[i];
     return d ? -y : y;
   }
 
-  float pt_[2][kMaxPoints][2] = {};  ///< [forward|backward][i][command rad/s, speed cm/s], command ascending
+  // [forward|backward][i], command ascending (and so speed)
+  float cmd_[2][kMaxPoints] = {};  ///< command, rad/s
+  float spd_[2][kMaxPoints] = {};  ///< speed, cm/s
   uint8_t count_[2] = {0, 0};
 };
 

@@ -95,6 +95,8 @@ class Mixer {
     rmap_ = right;
   }
   const ServoMap& leftMap() const { return lmap_; }
+  LeftServo& leftServo() { return left_; }
+  RightServo& rightServo() { return right_; }
   const ServoMap& rightMap() const { return rmap_; }
   /// See the free function: the heading PID's output limit (deg/s).
   float maxYawRateDps() const { return encoderless::maxYawRateDps(lmap_, rmap_); }
