@@ -1,8 +1,8 @@
 // Relay auto-tuner (Astrom-Hagglund), faster than the thesis's gain search: the yaw-rate command
 // is +d or -d by the sign of the heading error, the loop settles into a limit cycle, and after a
 // few cycles Ku comes from the describing function of the relay and Tu from the cycle period. The
-// first cycle is ignored; amplitude and period are averaged over the rest, the period between
-// switches of the same direction (both directions).
+// first cycle is ignored; amplitude and period are averaged over the rest (a cycle runs from one
+// switch up to the next).
 //
 // Two relays:
 //  - with hysteresis (linearBandDeg = 0): switch when the error leaves +-h;
@@ -24,6 +24,7 @@
 
 #include <math.h>
 #include <stdint.h>
+#include <string.h>
 
 #include "../core/angle.h"
 #include "../core/numeric.h"
@@ -48,178 +49,168 @@ struct RelayAutotunerConfig {
 
 class RelayAutotuner {
  public:
-  explicit RelayAutotuner(const RelayAutotunerConfig& cfg = RelayAutotunerConfig()) : cfg_(cfg) {}
+  /// The configuration is kept in a compact form: the timeout to about 1 ms (at most 67 s),
+  /// cycles and ignoreCycles as they are.
+  explicit RelayAutotuner(const RelayAutotunerConfig& cfg = RelayAutotunerConfig()) {
+    memset(static_cast<void*>(this), 0, sizeof *this);  // one call instead of a store per byte
+    status_ = Status::NotStarted;
+    d_ = cfg.relayRateDps;
+    if (cfg.linearBandDeg > 0.0f) slope_ = cfg.relayRateDps / cfg.linearBandDeg;
+    h_ = cfg.hysteresisDeg;
+    maxErr_ = cfg.maxErrorDeg;
+    cycles_ = cfg.cycles;
+    ignore_ = cfg.ignoreCycles;
+    if (cfg.useFundamental) flags_ = kFundamental;
+    const float t = cfg.timeoutS * (1e6f / 1024.0f);
+    if (t > 0.0f) timeout_ = t < 65535.0f ? uint16_t(t) : uint16_t(65535u);
+  }
 
   /// Start at nowUs, relaying around targetDeg (deg; pass the current heading to tune in place).
   /// InvalidArgument if the configuration cannot work.
   Status begin(uint32_t nowUs, float targetDeg) {
-    done_ = true;
     status_ = Status::InvalidArgument;
-    output_ = 0.0f;
-    if (!(cfg_.relayRateDps > 0.0f) || !(cfg_.hysteresisDeg >= 0.0f) || cfg_.cycles == 0 || !isFiniteF(targetDeg))
-      return status_;
-    done_ = false;
+    if (!(d_ > 0.0f) || !(h_ >= 0.0f) || cycles_ == 0 || !isFiniteF(targetDeg) || !isFiniteF(slope_)) return status_;
     status_ = Status::Busy;
     target_ = targetDeg;
-    startUs_ = lastUs_ = nowUs;
-    relay_ = 1;  // kick: turn CCW first
-    output_ = cfg_.relayRateDps;
-    cycle_ = 0;
-    haveUp_ = haveDown_ = false;
-    cycleMax_ = -1e30f;
-    cycleMin_ = 1e30f;
-    periodSumS_ = 0.0f;
-    periods_ = 0;
-    amplitudeSum_ = 0.0f;
-    harmonicSum_ = 0.0f;
-    hc_ = hs_ = 0.0f;
-    cyclePeriodS_ = 0.0f;
-    cycleStartUs_ = lastSampleUs_ = nowUs;
-    amplitudes_ = 0;
+    startUs_ = cycleStartUs_ = lastSampleUs_ = nowUs;
+    flags_ = uint8_t((flags_ & kFundamental) | kRelayUp);  // kick: turn CCW first
+    cycle_ = amplitudes_ = 0;
+    periodSumUs_ = 0;
+    ampSum_ = omega_ = m0_ = m1_ = 0.0f;
     return status_;
   }
 
-  /// Feed time and heading (deg); returns the yaw-rate command (deg/s; 0 once done). Blocks on nothing.
+  /// Feed time and heading (deg); returns the yaw-rate command (deg/s; 0 once done). Blocks on
+  /// nothing. A non-finite heading changes nothing and returns the relay's full command.
   float update(uint32_t nowUs, float headingDeg) {
-    if (done_) return 0.0f;
-    lastUs_ = nowUs;
-    if (elapsedS(nowUs, startUs_) > cfg_.timeoutS)
-      return finish(periods_ == 0 ? Status::NoOscillation : Status::Timeout);
-    if (!isFiniteF(headingDeg)) return output_;
-    const float e = angleDiffDeg(target_, headingDeg);
-    if (absOf(e) > cfg_.maxErrorDeg) return finish(Status::OutOfRange);
-    if (e > cycleMax_) cycleMax_ = e;
-    if (e < cycleMin_) cycleMin_ = e;
-    accumulateHarmonic(nowUs, e);
-
-    // The error is target - heading: a positive error needs a CCW (positive) rate.
-    if (relay_ < 0 && e > cfg_.hysteresisDeg) {
-      relay_ = 1;
-      switched(nowUs, true);
-    } else if (relay_ > 0 && e < -cfg_.hysteresisDeg) {
-      relay_ = -1;
-      switched(nowUs, false);
+    if (status_ != Status::Busy) return 0.0f;
+    const uint32_t dtUs = elapsedUs(nowUs, lastSampleUs_);
+    lastSampleUs_ = nowUs;
+    if ((elapsedUs(nowUs, startUs_) >> 10) >= timeout_)
+      return finish(amplitudes_ == 0 ? Status::NoOscillation : Status::Timeout);
+    if (isFiniteF(headingDeg)) {
+      const float e = angleDiffDeg(target_, headingDeg);
+      const uint32_t eMag = magnitudeBits(e);
+      if (eMag > magnitudeBits(maxErr_)) return finish(Status::OutOfRange);
+      if (flags_ & kFundamental) {
+        accumulateHarmonic(nowUs, dtUs, e);
+      } else {
+        m0_ = maxOf(m0_, e);
+        m1_ = minOf(m1_, e);
+      }
+      // The error is target - heading: a positive error needs a CCW (positive) rate. The relay
+      // switches when the error is beyond +-h on the side it is not yet pushing against.
+      const bool negative = (bitsOf(e) >> 31) != 0;
+      if (eMag > bitsOf(h_) && negative == ((flags_ & kRelayUp) != 0)) {
+        if (negative) {
+          flags_ = uint8_t((flags_ & ~kRelayUp) | kHaveDown);
+        } else {
+          flags_ = uint8_t(flags_ | kRelayUp);
+          if (closeCycle(nowUs)) return 0.0f;
+        }
+      }
+      // The kick (until the first switch down) is the full +d in either mode.
+      if (bitsOf(slope_) != 0 && (flags_ & kHaveDown)) {
+        const float out = slope_ * e;
+        return magnitudeBits(out) > bitsOf(d_) ? __builtin_copysignf(d_, out) : out;
+      }
     }
-    if (done_) return 0.0f;
-    // The kick (until the first switch down) is the full +d in either mode.
-    output_ = cfg_.linearBandDeg > 0.0f && haveDown_
-                  ? clamp(cfg_.relayRateDps * e / cfg_.linearBandDeg, -cfg_.relayRateDps, cfg_.relayRateDps)
-                  : float(relay_) * cfg_.relayRateDps;
-    return output_;
+    return flags_ & kRelayUp ? d_ : -d_;
   }
 
   void abort() {
-    if (!done_) finish(Status::Aborted);
+    if (status_ == Status::Busy) finish(Status::Aborted);
   }
-  bool isDone() const { return done_; }
+  /// True once finished, and before begin().
+  bool isDone() const { return status_ != Status::Busy; }
   /// Busy, then Ok, NoOscillation (never switched back), Timeout, OutOfRange or Aborted.
   Status status() const { return status_; }
   /// Full cycles seen so far (the ignored ones included).
   uint8_t cycles() const { return cycle_; }
 
-  /// Ku (1/s), Tu (s) and the gains for a rule; zero gains unless status is Ok.
+  /// Ku (1/s), Tu (s) and the gains for a rule; zero gains unless status is Ok. amplitudeDeg is
+  /// the amplitude a the Ku formula used (first harmonic, or half the peak-to-peak error).
   TuningResult result(TuningRule rule = TuningRule::TyreusLuybenPid) const {
     TuningResult r;
     r.status = status_;
     r.ultimateGain = 0.0f;
     r.ultimatePeriodS = 0.0f;
-    r.amplitudeDeg = amplitudes_ ? amplitudeSum_ / float(amplitudes_) : 0.0f;
-    r.durationS = durationS_;
-    r.trials = uint8_t(amplitudes_);
+    r.amplitudeDeg = kuAmplitude();
+    r.durationS = elapsedS(lastSampleUs_, startUs_);
+    r.trials = amplitudes_;
     if (status_ == Status::Ok) {
-      const float a = kuAmplitude();
-      const float d = cfg_.relayRateDps, h = cfg_.hysteresisDeg, b = cfg_.linearBandDeg;
-      if (b > 0.0f) {
-        const float q = minOf(b / a, 1.0f);  // a <= b: the cycle stayed inside the band, gain d/b
-        r.ultimateGain = 2.0f * d / (kPi * b) * (asinf(q) + q * sqrtf(1.0f - q * q));
+      const float a = r.amplitudeDeg;
+      if (slope_ > 0.0f) {
+        const float q = minOf(d_ / (slope_ * a), 1.0f);  // b/a; a <= b: the cycle stayed inside the band
+        r.ultimateGain = (2.0f / kPi) * slope_ * (asinf(q) + q * sqrtf(1.0f - q * q));
       } else {
-        r.ultimateGain = 4.0f * d / (kPi * sqrtf(a * a - h * h));
+        r.ultimateGain = (4.0f / kPi) * d_ / sqrtf(a * a - h_ * h_);
       }
-      r.ultimatePeriodS = periodSumS_ / float(periods_);
+      r.ultimatePeriodS = float(periodSumUs_) * 1e-6f / float(amplitudes_);
     }
     applyRule(r, rule);
     return r;
   }
 
  private:
-  // A switch to +d closes a cycle (max/min of the error over it give the amplitude); the period is
-  // measured between switches of the same direction, both directions.
-  void switched(uint32_t nowUs, bool up) {
-    uint32_t& last = up ? lastUpUs_ : lastDownUs_;
-    bool& have = up ? haveUp_ : haveDown_;
-    uint8_t& lastCycle = up ? lastUpCycle_ : lastDownCycle_;
-    // A period counts only if it starts after the ignored start-up cycles.
-    if (have && lastCycle > cfg_.ignoreCycles) {
-      periodSumS_ += elapsedS(nowUs, last);
-      ++periods_;
-    }
-    last = nowUs;
-    have = true;
-    lastCycle = cycle_;
-    if (!up) return;
-    // An up-switch closes a cycle that began at the previous up-switch (one max, one min inside).
-    if (cycle_ > cfg_.ignoreCycles) {
-      amplitudeSum_ += 0.5f * (cycleMax_ - cycleMin_);
-      const float p = elapsedS(nowUs, cycleStartUs_);
-      // first-harmonic amplitude of e over the cycle: (2/P) |integral e exp(-i w t) dt|
-      if (p > 0.0f) harmonicSum_ += 2.0f / p * sqrtf(hc_ * hc_ + hs_ * hs_);
+  enum : uint8_t { kFundamental = 1, kHaveDown = 2, kRelayUp = 4 };
+
+  // A switch up closes a cycle that began at the previous one (one max, one min inside): after
+  // the ignored ones, its amplitude and period count. Returns true when that finished the run.
+  bool closeCycle(uint32_t nowUs) {
+    const uint32_t pUs = elapsedUs(nowUs, cycleStartUs_);
+    const float p = float(pUs);
+    if (cycle_ > ignore_) {
+      // first harmonic: (2/P) |integral e exp(-i w t) dt|, or half the peak-to-peak error
+      ampSum_ += flags_ & kFundamental ? 2.0f * sqrtf(m0_ * m0_ + m1_ * m1_) / p : 0.5f * (m0_ - m1_);
+      periodSumUs_ += pUs;
       ++amplitudes_;
     }
-    if (cycle_ > 0) cyclePeriodS_ = elapsedS(nowUs, cycleStartUs_);
+    if (cycle_ > 0) omega_ = kTwoPi / p;
     cycleStartUs_ = nowUs;
-    hc_ = hs_ = 0.0f;
-    cycleMax_ = -1e30f;
-    cycleMin_ = 1e30f;
-    if (haveDown_ && cycle_ < 255) ++cycle_;
-    if (amplitudes_ >= cfg_.cycles)
-      finish(kuAmplitude() > cfg_.hysteresisDeg && periods_ > 0 ? Status::Ok : Status::NoOscillation);
+    m0_ = m1_ = 0.0f;  // a full cycle has errors of both signs, so 0 starts its max and min
+    if (cycle_ < 255) ++cycle_;
+    if (amplitudes_ < cycles_) return false;
+    finish(magnitudeBits(kuAmplitude()) > bitsOf(h_) ? Status::Ok : Status::NoOscillation);
+    return true;
   }
 
-  // Fourier moments of the error at the previous cycle's frequency (rectangle rule at the call rate).
-  void accumulateHarmonic(uint32_t nowUs, float e) {
-    const float dt = elapsedS(nowUs, lastSampleUs_);
-    lastSampleUs_ = nowUs;
-    if (!(cyclePeriodS_ > 0.0f) || dt <= 0.0f || dt > 0.5f * cyclePeriodS_) return;
-    const float ph = kTwoPi * elapsedS(nowUs, cycleStartUs_) / cyclePeriodS_;
-    hc_ += e * cosf(ph) * dt;
-    hs_ += e * sinf(ph) * dt;
+  // Fourier moments of the error at the previous cycle's frequency (rad/us; rectangle rule at the
+  // call rate); a gap of more than half a cycle is left out.
+  void accumulateHarmonic(uint32_t nowUs, uint32_t dtUs, float e) {
+    const float dt = float(dtUs);
+    if (bitsOf(omega_) == 0 || dt * omega_ > kPi) return;
+    const float ph = float(elapsedUs(nowUs, cycleStartUs_)) * omega_;
+    const float w = e * dt;
+    m0_ += w * cosf(ph);
+    m1_ += w * sinf(ph);
   }
 
   // The amplitude a of the Ku formulas, deg (averaged over the measured cycles).
-  float kuAmplitude() const {
-    if (amplitudes_ == 0) return 0.0f;
-    return (cfg_.useFundamental ? harmonicSum_ : amplitudeSum_) / float(amplitudes_);
-  }
+  float kuAmplitude() const { return amplitudes_ ? ampSum_ / float(amplitudes_) : 0.0f; }
 
   float finish(Status s) {
     status_ = s;
-    done_ = true;
-    output_ = 0.0f;
-    durationS_ = elapsedS(lastUs_, startUs_);
     return 0.0f;
   }
 
-  RelayAutotunerConfig cfg_;
-  Status status_ = Status::NotStarted;
-  bool done_ = false;
-  bool haveUp_ = false, haveDown_ = false;
-  int8_t relay_ = 1;
-  uint8_t cycle_ = 0;
-  uint8_t lastUpCycle_ = 0, lastDownCycle_ = 0;
-  uint8_t periods_ = 0;
-  uint8_t amplitudes_ = 0;
-  uint32_t startUs_ = 0, lastUs_ = 0;
-  uint32_t lastUpUs_ = 0, lastDownUs_ = 0;
-  float target_ = 0.0f;
-  float output_ = 0.0f;
-  float cycleMax_ = 0.0f, cycleMin_ = 0.0f;
-  float periodSumS_ = 0.0f;
-  float amplitudeSum_ = 0.0f;
-  float harmonicSum_ = 0.0f;
-  float hc_ = 0.0f, hs_ = 0.0f;
-  float cyclePeriodS_ = 0.0f;
-  uint32_t cycleStartUs_ = 0, lastSampleUs_ = 0;
-  float durationS_ = 0.0f;
+  // All zero from the constructor, and plain scalars (trivially copyable: SelfCalibration keeps
+  // one in a union and starts it by assignment).
+  float d_;                // relay amplitude, deg/s
+  float slope_;            // d / linear band (deg/s per deg), 0: relay with hysteresis
+  float h_;                // hysteresis, deg
+  float maxErr_;           // deg
+  uint16_t timeout_;       // 1024 us units
+  uint8_t cycles_, ignore_;
+  Status status_;
+  uint8_t flags_;
+  uint8_t cycle_, amplitudes_;
+  uint32_t startUs_, cycleStartUs_, lastSampleUs_;
+  uint32_t periodSumUs_;   // periods of the measured cycles
+  float target_;
+  float ampSum_;           // amplitudes of the measured cycles, deg
+  float omega_;            // 2 pi / the last cycle's period, rad/us
+  float m0_, m1_;          // this cycle's Fourier moments (deg us), or its max and min error (deg)
 };
 
 }  // namespace encoderless

@@ -1,13 +1,18 @@
 // Incremental least-squares line y = slope*x + intercept with its RMS residual, in float.
 // Precision: values are first shifted by the first point (exact in float for stamps of similar
-// size, e.g. micros() near 4e9 or pulses near 1500), then means and co-moments are updated the
-// Welford way, and the residual sum of squares is updated as in recursive least squares (it only
-// ever adds non-negative terms, so a near-perfect fit does not lose it to cancellation).
+// size, e.g. micros() near 4e9 or pulses near 1500), then the means and the x co-moment are
+// updated the Welford way, and the slope and the residual sum of squares as in recursive least
+// squares (the sum only ever adds non-negative terms, so a near-perfect fit does not lose it to
+// cancellation). With k = n/(n+1), the a-priori residual e of the new point and the co-moments
+// before and after it, the updates are Sxx' = Sxx + k du^2, slope' = slope + k du e / Sxx' and
+// SSE' = SSE + k e^2 Sxx / Sxx': two divisions per point.
 #ifndef ENCODERLESS_CORE_LINE_FIT_H
 #define ENCODERLESS_CORE_LINE_FIT_H
 
 #include <math.h>
 #include <stdint.h>
+
+#include "numeric.h"
 
 namespace encoderless {
 
@@ -16,7 +21,7 @@ class LineFit {
   /// Forget every point.
   void reset() {
     n_ = 0;
-    x0_ = y0_ = mx_ = my_ = cxx_ = cxy_ = sse_ = 0.0f;
+    x0_ = y0_ = mx_ = my_ = cxx_ = slope_ = sse_ = 0.0f;
   }
 
   /// Add one point (any units; x need not be sorted). Up to 65535 points.
@@ -25,34 +30,33 @@ class LineFit {
       x0_ = x;
       y0_ = y;
     }
-    const float u = x - x0_, v = y - y0_;
-    if (n_ >= 2 && cxx_ > 0.0f) {
-      // A-priori error against the fit of the previous points, and the new point's leverage.
-      const float du = u - mx_;
-      const float e = v - (my_ + (cxy_ / cxx_) * du);
-      sse_ += e * e / (1.0f + 1.0f / float(n_) + du * du / cxx_);
-    } else if (n_ >= 1 && cxx_ <= 0.0f && u == mx_) {
-      // All x equal so far: the best "line" is the mean, the residual is the spread of y.
-      const float dv = v - my_;
-      sse_ += dv * dv * float(n_) / float(n_ + 1);
-    }
+    const float r = 1.0f / float(uint16_t(n_ + 1u));  // 1/(n+1); k = 1 - r
+    const float k = 1.0f - r;
+    const float du = (x - x0_) - mx_, dv = (y - y0_) - my_;
+    const float e = dv - slope_ * du;  // a-priori residual (the slope is 0 while all x are equal)
+    const float kdu = k * du;
+    const float cxx = cxx_ + kdu * du;
+    // All x equal so far (cxx = 0): the best "line" is the mean, and e^2 k is the spread it adds.
+    const bool spread = bitsOf(cxx) != 0;  // cxx >= 0
+    const float g = spread ? 1.0f / cxx : 0.0f;
+    const float t = k * e * (spread ? cxx_ * g : 1.0f);
+    sse_ += t * e;
+    slope_ += kdu * e * g;
+    cxx_ = cxx;
+    mx_ += du * r;
+    my_ += dv * r;
     if (n_ < 0xFFFFu) ++n_;
-    const float du = u - mx_, dv = v - my_;
-    mx_ += du / float(n_);
-    my_ += dv / float(n_);
-    cxx_ += du * (u - mx_);
-    cxy_ += du * (v - my_);
   }
 
   uint16_t count() const { return n_; }
   /// False with fewer than two points or all x equal (then slope() is 0).
-  bool valid() const { return n_ >= 2 && cxx_ > 0.0f; }
+  bool valid() const { return cxx_ > 0.0f; }
   /// dy/dx; 0 when !valid().
-  float slope() const { return valid() ? cxy_ / cxx_ : 0.0f; }
+  float slope() const { return slope_; }
   /// y at x = 0 (far outside the data when x carries a large offset; prefer predict()).
   float intercept() const { return predict(0.0f); }
   /// Fitted y at x.
-  float predict(float x) const { return y0_ + my_ + slope() * ((x - x0_) - mx_); }
+  float predict(float x) const { return y0_ + my_ + slope_ * ((x - x0_) - mx_); }
   /// Mean of the x and y values added so far.
   float meanX() const { return x0_ + mx_; }
   float meanY() const { return y0_ + my_; }
@@ -64,7 +68,8 @@ class LineFit {
   uint16_t n_ = 0;
   float x0_ = 0.0f, y0_ = 0.0f;  // first point (shift)
   float mx_ = 0.0f, my_ = 0.0f;  // means of the shifted values
-  float cxx_ = 0.0f, cxy_ = 0.0f;  // centred co-moments
+  float cxx_ = 0.0f;             // centred co-moment of x (> 0 once two x differ)
+  float slope_ = 0.0f;           // of the current fit (0 while all x are equal)
   float sse_ = 0.0f;             // residual sum of squares of the current fit
 };
 
