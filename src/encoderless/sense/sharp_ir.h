@@ -10,7 +10,6 @@
 #include <math.h>
 #include <stdint.h>
 
-#include "../core/ring_buffer.h"
 #include "../core/stats.h"
 #include "../core/status.h"
 #include "../core/timing.h"
@@ -29,7 +28,9 @@ class SharpIr {
   static constexpr uint32_t kWarmUpUs = 53000;
   static constexpr uint32_t kDefaultSamplePeriodUs = 10000;
 
-  constexpr explicit SharpIr(Analog& adc, const SharpIrModel& model = SharpIrModel()) : adc_(adc), model_(model) {}
+  constexpr explicit SharpIr(Analog& adc, const SharpIrModel& model = SharpIrModel())
+      : adc_(adc), model_(model), raw_{}, nextUs_(0), periodUs_(kDefaultSamplePeriodUs), count_(kNotStarted),
+        status_(Status::NoData) {}
 
   /// The model turning volts into cm (use your sensor's fit).
   void setModel(const SharpIrModel& model) {
@@ -38,47 +39,32 @@ class SharpIr {
   }
   const SharpIrModel& model() const { return model_; }
 
-  /// Time between raw samples, µs (> 0). Takes effect at the next sample.
-  void setSamplePeriodUs(uint32_t periodUs) { periodUs_ = periodUs > 0 ? periodUs : 1; }
+  /// Time between raw samples, µs (1..65535). Takes effect at the next sample.
+  void setSamplePeriodUs(uint32_t periodUs) {
+    periodUs_ = uint16_t(periodUs == 0 ? 1u : periodUs > 0xFFFFu ? 0xFFFFu : periodUs);
+  }
   uint32_t samplePeriodUs() const { return periodUs_; }
 
   /// Start (or restart) at nowUs: forgets all samples; the first is taken kWarmUpUs later, so a
   /// sensor powered up with the board gives no unstable first value. Blocks on nothing.
   void begin(uint32_t nowUs) {
-    ring_.clear();
+    count_ = 0;
     status_ = Status::NoData;
-    distanceCm_ = NAN;
-    medianRaw_ = 0;
-    spreadRaw_ = 0;
     nextUs_ = nowUs + kWarmUpUs;
-    started_ = true;
   }
 
   /// Call often (every loop). Takes one raw sample when one is due and refreshes the filtered
   /// value; returns true when it did. Blocks only for one ADC conversion (~112 µs on AVR).
   bool update(uint32_t nowUs) {
-    if (!started_) begin(nowUs);
+    if (count_ == kNotStarted) begin(nowUs);
     if (!reached(nowUs, nextUs_)) return false;
     // Keep the schedule (no drift) unless the caller fell more than a period behind.
     nextUs_ += periodUs_;
     if (reached(nowUs, nextUs_)) nextUs_ = nowUs + periodUs_;
-    Sample s;
-    s.tUs = nowUs;
-    s.raw = adc_.readRaw();
-    ring_.push(s);
-    if (!ring_.full()) return true;  // status stays NoData until the window is full
-    uint16_t raws[N];
-    uint16_t lo = 0xFFFFu, hi = 0;
-    for (uint8_t i = 0; i < N; ++i) {
-      raws[i] = ring_[i].raw;
-      if (raws[i] < lo) lo = raws[i];
-      if (raws[i] > hi) hi = raws[i];
-    }
-    medianRaw_ = medianInPlace(raws, N);
-    spreadRaw_ = uint16_t(hi - lo);
-    // The median belongs to the middle of the window (wrap-safe: half the span past the oldest).
-    timeUs_ = ring_.oldest().tUs + elapsedUs(ring_.newest().tUs, ring_.oldest().tUs) / 2u;
-    classify();
+    for (uint8_t i = N - 1; i > 0; --i) raw_[i] = raw_[i - 1];  // newest first
+    raw_[0] = adc_.readRaw();
+    if (count_ < N) ++count_;
+    classify();  // status stays NoData until the window is full
     return true;
   }
 
@@ -86,43 +72,64 @@ class SharpIr {
   /// TooClose, SensorAbsent (see sharp_ir_model.h for what a single reading cannot tell).
   Status status() const { return status_; }
   /// Filtered distance, cm; a bound (maxCm or minCm) on OutOfRange/TooClose, NaN otherwise.
-  float distanceCm() const { return distanceCm_; }
-  /// Median of the window in ADC counts and in volts.
-  uint16_t medianRaw() const { return medianRaw_; }
-  float volts() const { return detail::sharpCountsToVolts(medianRaw_, adc_.maxRaw(), adc_.referenceVolts()); }
+  /// Computed at each call from the window (one division when Ok).
+  float distanceCm() const {
+    float cm;
+    read(cm);  // NaN while the window is not full (median 0: a rail)
+    return cm;
+  }
+  /// Median of the window in ADC counts (0 before the window is full) and in volts.
+  uint16_t medianRaw() const {
+    uint16_t s[N];
+    return sorted(s);
+  }
+  float volts() const { return detail::sharpCountsToVolts(medianRaw(), adc_.maxRaw(), adc_.referenceVolts()); }
   /// Largest minus smallest raw count in the window: a few tens normally (GNBot logs: 12-20);
   /// hundreds hint at a floating (unplugged) input. 0 before the window is full.
-  uint16_t spreadRaw() const { return spreadRaw_; }
-  /// Time the filtered value stands for: the middle of its window, µs.
-  uint32_t timeUs() const { return timeUs_; }
+  uint16_t spreadRaw() const {
+    uint16_t s[N];
+    sorted(s);
+    return count_ == N ? uint16_t(s[N - 1] - s[0]) : 0;
+  }
+  /// Time the filtered value stands for: the middle of its window, µs (from the sample schedule:
+  /// exact while update() is called at least once a period).
+  uint32_t timeUs() const { return newestUs() - uint32_t(N - 1) * periodUs_ / 2u; }
   /// True when the window is full and its newest sample is at most two sample periods old (the
   /// caller keeps calling update()).
   bool isFresh(uint32_t nowUs) const {
-    return ring_.full() && elapsedUs(nowUs, ring_.newest().tUs) <= 2u * periodUs_;
+    return count_ == N && elapsedUs(nowUs, newestUs()) <= 2u * uint32_t(periodUs_);
   }
 
  private:
-  struct Sample {
-    uint32_t tUs;
-    uint16_t raw;
-  };
+  static constexpr uint8_t kNotStarted = 0xFF;
+
+  /// The last sample was taken when the schedule was one period behind where it is now.
+  uint32_t newestUs() const { return nextUs_ - periodUs_; }
+
+  /// Copies the window into s sorted (ascending) and returns its median; 0 (s untouched) while
+  /// the window is not full.
+  uint16_t sorted(uint16_t* s) const {
+    if (count_ != N) return 0;
+    for (uint8_t i = 0; i < N; ++i) s[i] = raw_[i];
+    return medianInPlace(s, N);
+  }
+
+  /// The model's answer for the median of the window.
+  Status read(float& cm) const { return model_.rawToDistanceCm(medianRaw(), adc_.maxRaw(), adc_.referenceVolts(), cm); }
 
   void classify() {
-    if (!ring_.full()) return;
-    status_ = model_.rawToDistanceCm(medianRaw_, adc_.maxRaw(), adc_.referenceVolts(), distanceCm_);
+    if (count_ != N) return;
+    float cm;
+    status_ = read(cm);
   }
 
   Analog& adc_;
   SharpIrModel model_;
-  RingBuffer<Sample, N> ring_;
-  uint32_t periodUs_ = kDefaultSamplePeriodUs;
-  uint32_t nextUs_ = 0;
-  uint32_t timeUs_ = 0;
-  float distanceCm_ = NAN;
-  uint16_t medianRaw_ = 0;
-  uint16_t spreadRaw_ = 0;
-  Status status_ = Status::NoData;
-  bool started_ = false;
+  uint16_t raw_[N];  // newest first
+  uint32_t nextUs_;
+  uint16_t periodUs_;
+  uint8_t count_;  // samples in the window; kNotStarted before begin()
+  Status status_;
 };
 
 // Out-of-class definitions so the constants may be bound to references before C++17.
@@ -130,6 +137,8 @@ template <typename Analog, uint8_t N>
 constexpr uint32_t SharpIr<Analog, N>::kWarmUpUs;
 template <typename Analog, uint8_t N>
 constexpr uint32_t SharpIr<Analog, N>::kDefaultSamplePeriodUs;
+template <typename Analog, uint8_t N>
+constexpr uint8_t SharpIr<Analog, N>::kNotStarted;
 
 }  // namespace encoderless
 

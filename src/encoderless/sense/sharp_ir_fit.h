@@ -29,7 +29,7 @@ inline Status fitSharpTwoPoint(float d1Cm, float v1, float d2Cm, float v2, Sharp
     return Status::InvalidArgument;
   const float k = d1Cm * (v1 - v2) / (1.0f - d1Cm / d2Cm);
   if (!(k > 0.0f) || !isFiniteF(k)) return Status::InvalidArgument;
-  model = SharpIrModel(k, v2 - k / d2Cm, model.minCm(), model.maxCm());
+  model.setCurve(k, v2 - k / d2Cm);
   return Status::Ok;
 }
 
@@ -76,7 +76,7 @@ class SharpIrLeastSquares {
     if (!line_.valid()) return Status::NotEnoughData;
     const float k = line_.slope();
     if (!(k > 0.0f) || !isFiniteF(k)) return Status::InvalidArgument;
-    model = SharpIrModel(k, line_.intercept(), model.minCm(), model.maxCm());
+    model.setCurve(k, line_.intercept());
     return Status::Ok;
   }
 

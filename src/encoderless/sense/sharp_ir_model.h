@@ -39,38 +39,54 @@ namespace detail {
 /// so count 1023 is one LSB below the reference. The same transfer as adcToVolts() in
 /// arduino/analog_pin.h, repeated here because sense/ must not depend on arduino/.
 constexpr float sharpCountsToVolts(uint16_t raw, uint16_t maxRaw, float referenceVolts) {
-  return float(raw) * referenceVolts / (float(maxRaw) + 1.0f);
+  return float(raw) * referenceVolts / float(uint32_t(maxRaw) + 1u);
+}
+}  // namespace detail
+
+namespace detail {
+/// A range bound in cm as 8.8 fixed point (1/256 cm, 0..255.99 cm): a model is 12 bytes, not 16.
+ENCODERLESS_ALWAYS_INLINE constexpr uint16_t sharpCmQ(float cm) {
+  return cm <= 0.0f ? uint16_t(0) : cm >= 255.99f ? uint16_t(65535) : uint16_t(cm * 256.0f + 0.5f);
+}
+/// SensorAbsent test on a raw count and its volts (see sharpLooksAbsent).
+ENCODERLESS_AVR_NOINLINE inline bool sharpAbsentAt(uint16_t raw, uint16_t maxRaw, float volts) {
+  const uint16_t margin = uint16_t(maxRaw / 64u);
+  return raw <= margin || raw >= uint16_t(maxRaw - margin) || volts < kSharpAbsentBelowVolts ||
+         volts > kSharpAbsentAboveVolts;
 }
 }  // namespace detail
 
 /// True when a raw reading cannot come from a working sensor: within 1/64 of full scale of a
 /// rail (shorted or unpowered), or outside kSharpAbsentBelowVolts..kSharpAbsentAboveVolts.
 inline bool sharpLooksAbsent(uint16_t raw, uint16_t maxRaw, float referenceVolts) {
-  const uint16_t margin = uint16_t(maxRaw / 64u);
-  if (raw <= margin || raw >= uint16_t(maxRaw - margin)) return true;
-  const float v = detail::sharpCountsToVolts(raw, maxRaw, referenceVolts);
-  return v < kSharpAbsentBelowVolts || v > kSharpAbsentAboveVolts;
+  return detail::sharpAbsentAt(raw, maxRaw, detail::sharpCountsToVolts(raw, maxRaw, referenceVolts));
 }
 
 /// v = K/d + C with the range in which distances are trusted. Defaults: the thesis's constants
 /// and the datasheet's 10-80 cm. Fit your own sensor (sharp_ir_fit.h): units differ by ~10 %.
+/// The range is kept to 1/256 cm, within 0..255.99 cm.
 class SharpIrModel {
  public:
   constexpr SharpIrModel(float kVoltCm = kSharpDefaultKVoltCm, float cVolts = kSharpDefaultCVolts,
                          float minCm = kSharpMinCm, float maxCm = kSharpMaxCm)
-      : k_(kVoltCm), c_(cVolts), minCm_(minCm), maxCm_(maxCm) {}
+      : k_(kVoltCm), c_(cVolts), minQ_(detail::sharpCmQ(minCm)), maxQ_(detail::sharpCmQ(maxCm)) {}
 
   constexpr float kVoltCm() const { return k_; }
   constexpr float cVolts() const { return c_; }
-  constexpr float minCm() const { return minCm_; }
-  constexpr float maxCm() const { return maxCm_; }
+  constexpr float minCm() const { return float(minQ_) * (1.0f / 256.0f); }
+  constexpr float maxCm() const { return float(maxQ_) * (1.0f / 256.0f); }
+  /// New K and C, the range kept (what the fits in sharp_ir_fit.h set).
+  void setCurve(float kVoltCm, float cVolts) {
+    k_ = kVoltCm;
+    c_ = cVolts;
+  }
   void setRangeCm(float minCm, float maxCm) {
-    minCm_ = minCm;
-    maxCm_ = maxCm;
+    minQ_ = detail::sharpCmQ(minCm);
+    maxQ_ = detail::sharpCmQ(maxCm);
   }
 
   /// Model output in volts at distanceCm (> 0); no range check.
-  float voltsAtCm(float distanceCm) const { return k_ / distanceCm + c_; }
+  ENCODERLESS_AVR_NOINLINE float voltsAtCm(float distanceCm) const { return k_ / distanceCm + c_; }
 
   /// K / (v - C) in cm with no range check; NaN when v <= C (no finite distance gives it).
   /// For fit error tables; robot code wants toDistanceCm().
@@ -78,38 +94,41 @@ class SharpIrModel {
 
   /// Distance for a voltage. Returns Ok (cm set), OutOfRange (cm = maxCm, a bound: the target is
   /// farther or absent), TooClose (cm = minCm, a bound) or InvalidArgument (NaN volts; cm = NaN).
+  /// The range test is on the distance rounded to the range's 1/256 cm (one division in all).
   /// A fold-back reading (target at 1-3 cm) comes back Ok and wrong: see the file comment.
-  Status toDistanceCm(float volts, float& cm) const {
+  ENCODERLESS_AVR_NOINLINE Status toDistanceCm(float volts, float& cm) const {
     if (!isFiniteF(volts)) {
       cm = NAN;
       return Status::InvalidArgument;
     }
-    // Compare in volts (the model is decreasing in d): no division when the answer is a flag, and
-    // v <= C (no finite distance) lands in OutOfRange.
-    if (volts < voltsAtCm(maxCm_)) {
-      cm = maxCm_;
-      return Status::OutOfRange;
-    }
-    if (volts > voltsAtCm(minCm_)) {
-      cm = minCm_;
-      return Status::TooClose;
-    }
-    cm = k_ / (volts - c_);
-    return Status::Ok;
+    const float u = volts - c_;
+    float d = k_ / u;
+    // v <= C (no finite distance gives it) and anything past 255 cm are out of range at once.
+    uint16_t q = 0xFFFFu;
+    if (u > 0.0f && d < 255.99f) q = uint16_t(d * 256.0f + 0.5f);
+    Status s = Status::Ok;
+    uint16_t bound = maxQ_;
+    if (q > bound) s = Status::OutOfRange;
+    else if (q < minQ_) s = Status::TooClose, bound = minQ_;
+    cm = s == Status::Ok ? d : float(bound) * (1.0f / 256.0f);
+    return s;
   }
 
   /// Distance for a raw ADC reading: SensorAbsent (cm = NaN) when the raw value is at a rail or
   /// outside any GP2Y0A21 output, else as toDistanceCm().
-  Status rawToDistanceCm(uint16_t raw, uint16_t maxRaw, float referenceVolts, float& cm) const {
-    if (sharpLooksAbsent(raw, maxRaw, referenceVolts)) {
+  ENCODERLESS_AVR_NOINLINE Status rawToDistanceCm(uint16_t raw, uint16_t maxRaw, float referenceVolts,
+                                                  float& cm) const {
+    const float v = detail::sharpCountsToVolts(raw, maxRaw, referenceVolts);
+    if (detail::sharpAbsentAt(raw, maxRaw, v)) {
       cm = NAN;
       return Status::SensorAbsent;
     }
-    return toDistanceCm(detail::sharpCountsToVolts(raw, maxRaw, referenceVolts), cm);
+    return toDistanceCm(v, cm);
   }
 
  private:
-  float k_, c_, minCm_, maxCm_;
+  float k_, c_;
+  uint16_t minQ_, maxQ_;  // the range, 8.8 fixed-point cm
 };
 
 }  // namespace encoderless
