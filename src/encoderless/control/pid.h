@@ -76,16 +76,19 @@ class Pid {
   /// to the limit). Non-finite input or negative dt: returns 0 and leaves the state untouched;
   /// dt = 0 returns the previous output.
   float update(float setpoint, float measurement, float dtS, bool outputSaturated = false) {
-    if (!isFiniteF(setpoint) || !isFiniteF(measurement)) return reject();
-    return step(setpoint - measurement, measurement, measurement - last_, dtS, outputSaturated);
+    // One test for both: the difference of two finite values is finite (short of overflow, which
+    // is refused too), and any NaN or inf makes it NaN or inf.
+    const float e = setpoint - measurement;
+    if (!isFiniteF(e)) return reject();
+    return step(e, measurement, measurement - last_, dtS, outputSaturated);
   }
 
   /// Heading mode (degrees): error = target - heading wrapped to (-180, 180]; the derivative uses
   /// the wrapped change of heading, so wrapped and continuous headings both work.
   float updateHeading(float targetDeg, float headingDeg, float dtS, bool outputSaturated = false) {
-    if (!isFiniteF(targetDeg) || !isFiniteF(headingDeg)) return reject();
-    return step(angleDiffDeg(targetDeg, headingDeg), headingDeg, angleDiffDeg(headingDeg, last_), dtS,
-                outputSaturated);
+    const float e = targetDeg - headingDeg;  // finite exactly when both are (see update())
+    if (!isFiniteF(e)) return reject();
+    return step(wrapDeg180(e), headingDeg, angleDiffDeg(headingDeg, last_), dtS, outputSaturated);
   }
 
   /// The last output (clamped; 0 after reset(); after resetBumpless(x), x).
@@ -104,16 +107,16 @@ class Pid {
  private:
   enum : uint8_t { kHaveLast = 1, kBumpless = 2, kLimited = 4, kValid = 8 };
 
-  static float positiveOrInf(float v) { return isPositiveFinite(v) ? v : INFINITY; }
-  static bool gainOk(float v) { return bitsOf(v) < 0x7F800000UL || bitsOf(v) == 0x80000000UL; }  // >= 0 (or -0), finite
+  ENCODERLESS_ALWAYS_INLINE static float positiveOrInf(float v) { return isPositiveFinite(v) ? v : INFINITY; }
+  ENCODERLESS_ALWAYS_INLINE static bool gainOk(float v) { return bitsOf(v) < 0x7F800000UL || bitsOf(v) == 0x80000000UL; }  // >= 0 (or -0), finite
 
   // out clamped to the output limit; non-finite gives 0.
-  float limitOutput(float out) const {
+  ENCODERLESS_ALWAYS_INLINE float limitOutput(float out) const {
     if (magnitudeBits(out) > bitsOf(outLimit_)) out = __builtin_copysignf(outLimit_, out);
     return isFiniteF(out) ? out : 0.0f;
   }
 
-  float reject() {
+  ENCODERLESS_ALWAYS_INLINE float reject() {
     flags_ = uint8_t(flags_ & ~kValid);
     return 0.0f;
   }

@@ -157,7 +157,7 @@ class RelayAutotuner {
 
   // A switch up closes a cycle that began at the previous one (one max, one min inside): after
   // the ignored ones, its amplitude and period count. Returns true when that finished the run.
-  bool closeCycle(uint32_t nowUs) {
+  ENCODERLESS_ALWAYS_INLINE bool closeCycle(uint32_t nowUs) {
     const uint32_t pUs = elapsedUs(nowUs, cycleStartUs_);
     const float p = float(pUs);
     if (cycle_ > ignore_) {
@@ -177,7 +177,7 @@ class RelayAutotuner {
 
   // Fourier moments of the error at the previous cycle's frequency (rad/us; rectangle rule at the
   // call rate); a gap of more than half a cycle is left out.
-  void accumulateHarmonic(uint32_t nowUs, uint32_t dtUs, float e) {
+  ENCODERLESS_ALWAYS_INLINE void accumulateHarmonic(uint32_t nowUs, uint32_t dtUs, float e) {
     const float dt = float(dtUs);
     if (bitsOf(omega_) == 0 || dt * omega_ > kPi) return;
     const float ph = float(elapsedUs(nowUs, cycleStartUs_)) * omega_;
@@ -189,7 +189,7 @@ class RelayAutotuner {
   // The amplitude a of the Ku formulas, deg (averaged over the measured cycles).
   float kuAmplitude() const { return amplitudes_ ? ampSum_ / float(amplitudes_) : 0.0f; }
 
-  float finish(Status s) {
+  ENCODERLESS_ALWAYS_INLINE float finish(Status s) {
     status_ = s;
     return 0.0f;
   }

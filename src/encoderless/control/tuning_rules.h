@@ -49,7 +49,7 @@ constexpr TuningRow tuningRow(float kpPerKu, float tiPerTu, float tdPerTu) {
 
 /// The row of a rule; false (row untouched) for None or an unknown value. The table lives in
 /// flash on AVR (a switch would become a lookup table in RAM).
-inline bool loadTuningRow(TuningRule rule, TuningRow& row) {
+ENCODERLESS_ALWAYS_INLINE inline bool loadTuningRow(TuningRule rule, TuningRow& row) {
   // Rows in enum order from ZieglerNicholsPid (1) to ZieglerNicholsP (9): Kp/Ku, Ti/Tu, Td/Tu.
   static const TuningRow kRows[9]
 #if defined(__AVR__)

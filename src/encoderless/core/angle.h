@@ -5,6 +5,8 @@
 
 #include <math.h>
 
+#include "numeric.h"
+
 namespace encoderless {
 
 constexpr float kPi = 3.14159265358979f;
@@ -15,11 +17,13 @@ constexpr float kRadPerDeg = 0.0174532925199433f;
 constexpr float degToRad(float deg) { return deg * kRadPerDeg; }
 constexpr float radToDeg(float rad) { return rad * kDegPerRad; }
 
-/// deg wrapped to (-180, 180]; +180 stays +180 and -180 becomes +180.
+/// deg wrapped to (-180, 180]; +180 stays +180 and -180 becomes +180. |deg| < 180 (the usual
+/// case: a heading error or a change between two samples) is returned as it is, without fmodf.
 #if defined(__AVR__)
 __attribute__((noinline))
 #endif
 inline float wrapDeg180(float deg) {
+  if (magnitudeBits(deg) < 0x43340000UL) return deg;  // the bits of 180.0f
   float w = fmodf(deg, 360.0f);  // (-360, 360)
   if (w > 180.0f) w -= 360.0f;
   if (w <= -180.0f) w += 360.0f;
