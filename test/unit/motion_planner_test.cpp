@@ -260,3 +260,32 @@ TEST_CASE("time wraps harmlessly mid-motion") {
   CHECK(r.run(30) == Status::Ok);
   CHECK(r.robot.x == doctest::Approx(20.0).epsilon(0.02));
 }
+
+TEST_CASE("a square is one queued command: its segments are made as it runs, and a command after it waits") {
+  Rig r;
+  REQUIRE(r.planner.square(-10.0f, 5.0f) == Status::Ok);  // right turns
+  REQUIRE(r.planner.turn(45.0f) == Status::Ok);
+  CHECK(r.planner.queued() == 9);
+  int straights = 0, turns = 0;  // segments started, seen as queued() going down
+  uint8_t waiting = r.planner.queued();
+  Status s = Status::Busy;
+  for (int i = 0; i < 40000 && s == Status::Busy; ++i) {
+    r.robot.step(0.005);
+    r.now += 5000;
+    s = r.planner.update(r.now, float(r.robot.yawDeg));
+    if (r.planner.queued() == waiting) continue;
+    CHECK(r.planner.queued() == waiting - 1);
+    waiting = r.planner.queued();
+    const SegmentKind k = r.planner.currentSegment();
+    if (straights + turns == 0) CHECK(k == SegmentKind::Straight);  // a side first
+    if (straights + turns == 1) CHECK(r.planner.targetHeadingDeg() == doctest::Approx(-90.0f));
+    if (k == SegmentKind::Straight) ++straights;
+    if (k == SegmentKind::Turn) ++turns;
+  }
+  CHECK(s == Status::Ok);
+  CHECK(straights == 4);
+  CHECK(turns == 5);
+  CHECK(r.robot.yawDeg == doctest::Approx(-360.0 + 45.0).epsilon(0.01));
+  CHECK(hypot(r.robot.x, r.robot.y) < 0.5);
+  CHECK(r.planner.queued() == 0);
+}

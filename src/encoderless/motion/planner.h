@@ -198,7 +198,7 @@ class MotionPlanner {
   /// Segments still waiting (a queued square counts its 8).
   uint8_t queued() const {
     uint8_t n = 0;
-    for (uint8_t i = 0; i < count_; ++i) n = uint8_t(n + q_[(head_ + i) % kQueueSize].left);
+    for (uint8_t i = 0; i < count_; ++i) n = uint8_t(n + q_[slot(i)].left);
     return n;
   }
   /// Heading target now (deg, continuous): where the robot should point.
@@ -218,6 +218,11 @@ class MotionPlanner {
     uint8_t left;  // segments still to make from it (1, or 8..1 for a square)
   };
 
+  // Index of the i-th oldest command (i < kQueueSize), without a division.
+  uint8_t slot(uint8_t i) const {
+    const uint8_t j = uint8_t(head_ + i);
+    return j >= kQueueSize ? uint8_t(j - kQueueSize) : j;
+  }
   static bool isPath(SegmentKind k) { return k == SegmentKind::Straight || k == SegmentKind::Arc; }
   static bool backward(float cm) { return __builtin_signbitf(cm) != 0; }  // a bit test, no float compare
 
@@ -230,7 +235,7 @@ class MotionPlanner {
     if (!isFiniteF(a + v + deg)) return Status::InvalidArgument;  // a NaN or inf in any of them
     if (count_ >= kQueueSize) return Status::QueueFull;
     if (isDone()) st_.status = Status::Ok;
-    Entry& e = q_[(head_ + count_++) % kQueueSize];
+    Entry& e = q_[slot(count_++)];
     e.seg.kind = k;
     e.seg.distanceCm = a;
     e.seg.speedCmS = v;
@@ -257,7 +262,7 @@ class MotionPlanner {
     Segment s;
     if (!peek(s)) return false;
     if (--q_[head_].left == 0) {
-      head_ = uint8_t((head_ + 1) % kQueueSize);
+      head_ = slot(1);
       --count_;
     }
     // Rolling on from a distance segment: what was driven past its end belongs to this one.
