@@ -130,37 +130,35 @@ class CalibrationStore {
         !storage_.write(uint16_t(a + 3), detail::kStoreUncommitted))
       return Status::WriteFailed;
 
-    uint8_t header[kCalibrationHeaderSize];
     const uint16_t size = uint16_t(sizeof(Record));
-    header[0] = detail::kStoreMagic0;
-    header[1] = detail::kStoreMagic1;
-    header[2] = kVersion;
-    header[3] = detail::kStoreUncommitted;
-    header[4] = uint8_t(size & 0xFF);
-    header[5] = uint8_t(size >> 8);
-    header[6] = uint8_t(sequence & 0xFF);
-    header[7] = uint8_t(sequence >> 8);
+    uint8_t header[kCalibrationHeaderSize] = {detail::kStoreMagic0,     detail::kStoreMagic1,   kVersion,
+                                              detail::kStoreUncommitted, uint8_t(size & 0xFF), uint8_t(size >> 8),
+                                              uint8_t(sequence & 0xFF), uint8_t(sequence >> 8), 0, 0};
     const uint8_t* src = reinterpret_cast<const uint8_t*>(&rec);
-    const uint16_t crc = crc16Ccitt(src, size, headerCrc(header));
+    const uint16_t crc = crc16Ccitt(src, size, crc16Ccitt(header + 4, 4, crc16Ccitt(header, 3)));
     header[8] = uint8_t(crc & 0xFF);
     header[9] = uint8_t(crc >> 8);
 
-    for (uint16_t i = 0; i < size; ++i)
-      if (!writeIfChanged(uint16_t(a + kCalibrationHeaderSize + i), src[i])) return Status::WriteFailed;
-    for (uint8_t i = 0; i < kCalibrationHeaderSize; ++i)
-      if (i != 3 && !writeIfChanged(uint16_t(a + i), header[i])) return Status::WriteFailed;
-
-    // Read back before committing (the CRC covers every payload byte): a slot that would not
-    // validate must never carry the marker.
-    SlotHeader check;
-    if (!readHeader(target, check) || check.sequence != sequence || check.formatVersion != kVersion ||
-        check.size != size || slotCrc(target, check) != check.crc)
-      return Status::VerifyFailed;
+    // Pass 0 writes the bytes that differ (header, then payload; the marker stays clear), pass 1
+    // reads the whole slot back before committing: a slot that would not validate must never
+    // carry the marker, and one read-back loop is less code than re-checking its CRC.
+    for (uint8_t pass = 0; pass < 2; ++pass)
+      for (uint16_t i = 0; i < slotBytes(); ++i) {
+        if (i == 3) continue;
+        const uint8_t v = i < kCalibrationHeaderSize ? header[i] : src[i - kCalibrationHeaderSize];
+        const uint16_t at = uint16_t(a + i);
+        if (storage_.read(at) == v) continue;
+        if (pass) return Status::VerifyFailed;
+        if (!storage_.write(at, v)) return Status::WriteFailed;
+      }
 
     if (!storage_.write(uint16_t(a + 3), detail::kStoreCommitted)) return Status::WriteFailed;
     if (storage_.read(uint16_t(a + 3)) != detail::kStoreCommitted) return Status::VerifyFailed;
-    check.crc = 0;
-    setInfo(info, target, check);
+    SlotHeader done;
+    done.formatVersion = kVersion;
+    done.size = size;
+    done.sequence = sequence;
+    setInfo(info, target, done);
     return Status::Ok;
   }
 
@@ -206,12 +204,6 @@ class CalibrationStore {
     return uint16_t(storage_.read(at) | (uint16_t(storage_.read(uint16_t(at + 1))) << 8));
   }
 
-  bool writeIfChanged(uint16_t at, uint8_t v) { return storage_.read(at) == v || storage_.write(at, v); }
-
-  /// CRC of header bytes 0–2 and 4–7 (the commit marker and the CRC itself are left out).
-  static uint16_t headerCrc(const uint8_t* header) {
-    return crc16Ccitt(header + 4, 4, crc16Ccitt(header, 3));
-  }
 
   /// Reads the header fields; false if the magic is wrong or the size cannot fit in a slot.
   bool readHeader(uint8_t slot, SlotHeader& h) const {
@@ -225,13 +217,13 @@ class CalibrationStore {
     return h.formatVersion != 0 && uint32_t(h.size) + kCalibrationHeaderSize <= stride_;
   }
 
+  /// CRC of header bytes 0–2 and 4–7 (the commit marker and the CRC itself are left out) and
+  /// of the payload, read from the slot.
   uint16_t slotCrc(uint8_t slot, const SlotHeader& h) const {
     const uint16_t a = slotAddress(slot);
-    uint8_t header[kCalibrationHeaderSize];
-    for (uint8_t i = 0; i < 8; ++i) header[i] = storage_.read(uint16_t(a + i));
-    uint16_t crc = headerCrc(header);
-    for (uint16_t i = 0; i < h.size; ++i)
-      crc = crc16CcittUpdate(crc, storage_.read(uint16_t(a + kCalibrationHeaderSize + i)));
+    uint16_t crc = kCrc16Init;
+    for (uint16_t i = 0; i < uint16_t(h.size + kCalibrationHeaderSize); ++i)
+      if (i != 3 && i != 8 && i != 9) crc = crc16CcittUpdate(crc, storage_.read(uint16_t(a + i)));
     return crc;
   }
 

@@ -96,7 +96,7 @@ struct SelfCalibrationConfig {
 
   TuningRule rule = TuningRule::TyreusLuybenPid;  ///< D: the rule from Ku, Tu to the PID gains
   bool gyroScale = true;  ///< measure the gyro's scale factor (default mode only)
-  /// E: per-wheel commands measured, 0.01 rad/s, ascending (clamped to the motors' limit), each
+  /// E: per-wheel commands measured, 0.01 rad/s, strictly ascending (clamped to the motors' limit), each
   /// once toward the wall and once away: the speed model interpolates between them.
   uint8_t speedsCentiRadS[3] = {35, 65, 100};
   uint8_t speedCount = 3;  ///< 2..3
@@ -172,6 +172,7 @@ class SelfCalibration {
     tuning_.status = Status::NotStarted;
     scaleSightings_ = 0;
     scaleMeasuredDeg_ = NAN;
+    scaleTurn_ = false;
     out.stepsDone = 0;
     robot_.imu.setScaleCorrection(out.gyroScale);  // the scale step measures relative to it
     robot_.ir.setModel(SharpIrModel(out.irKVoltCm, out.irCVolt));  // this sensor's fit, if stored
@@ -232,7 +233,7 @@ class SelfCalibration {
 #if defined(__AVR__)
         PROGMEM
 #endif
-        = {1, 1, 13, 28, 28, 3, 130, 2, 1, 1, 47};
+        = {1, 1, 13, 28, 28, 3, 130, 2, 1, 1, 42};
     const uint8_t i = uint8_t(step_) < sizeof kHalfDs ? uint8_t(step_) : 0;
     return minOf(float(elapsedUs(now_, stepStartUs_)) / (float(uint8_t(detail::flashByte(reinterpret_cast<const char*>(&kHalfDs[i])))) * 2e5f), 1.0f);
   }
@@ -687,16 +688,23 @@ class SelfCalibration {
 
   // ---------------------------------------------------------------- facing the wall
   void faceThen(CalibStep next, const PidGains& g) {
-    afterFace_ = next;
     pid_.setGains(g);
-    pid_.reset();
     pid_.setOutputLimit(0.6f * robot_.motors.maxYawRateDps());
+    turnTo(wallHeading_, next);
+  }
+
+  /// Turn to a heading (deg; the wall's normal, or the gyro-scale turn's start) and settle there,
+  /// then start `next`.
+  void turnTo(float headingDeg, CalibStep next) {
+    target_ = headingDeg;
+    afterFace_ = next;
+    pid_.reset();
     enter(CalibStep::FaceWall);
     settleUs_ = 0;
   }
 
   void face() {
-    const float err = angleDiffDeg(wallHeading_, yaw());
+    const float err = angleDiffDeg(target_, yaw());
     settleUs_ = (absOf(err) < Cfg::faceToleranceDeg && absOf(robot_.imu.rateDps()) < 5.0f) ? settleUs_ + dtUs_ : 0;
     const bool late = stepUs() > Cfg::faceTimeoutUs;
     // Settled; or, at the time limit, close enough that what follows does not suffer from it.
@@ -705,7 +713,7 @@ class SelfCalibration {
       const CalibStep next = afterFace_;
       enter(next);
       if (next == CalibStep::Tune) startTune();
-      else if (next == CalibStep::GyroScale) startScale();
+      else if (next == CalibStep::GyroScale) scaleTurn_ ? startScaleTurn() : startScale();
       else if (next == CalibStep::LinearSpeed) startSpeed();
       else finishAll();
       return;
@@ -714,7 +722,7 @@ class SelfCalibration {
       fail(Status::Timeout);
       return;
     }
-    steer(wallHeading_, 0.0f, 0.0f);
+    steer(target_, 0.0f, 0.0f);
   }
 
   // ---------------------------------------------------------------- D: tuning
@@ -813,11 +821,14 @@ class SelfCalibration {
     }
     scale_ = ScaleState();
     scale_.levelCm = d + Cfg::scaleBandCm;
-    scaleSightings_ = 0;
-    scaleMeasuredDeg_ = NAN;
-    target_ = wallHeading_ - Cfg::scaleMarginDeg;
-    pid_.reset();
-    settleUs_ = 0;  // phase 0: back to the start angle; 1: the measuring turn
+    scaleTurn_ = true;  // first back to the start angle, then the measuring turn
+    turnTo(wallHeading_ - Cfg::scaleMarginDeg, CalibStep::GyroScale);
+  }
+
+  void startScaleTurn() {
+    scaleTurn_ = false;
+    startPhase(1);
+    target_ = yaw();
   }
 
   void scaleSighting() {
@@ -869,26 +880,12 @@ class SelfCalibration {
 
   void scale() {
     const float start = wallHeading_ - Cfg::scaleMarginDeg;
-    if (phase_ == 1) {
-      target_ += Cfg::scaleTurnDps * dtS();
-    }
+    target_ += Cfg::scaleTurnDps * dtS();
     if (float(stepUs()) * 1e-6f > 4.0f + 2.0f * kScaleSpanDeg / Cfg::scaleTurnDps) {
       fail(Status::Timeout);
       return;
     }
-    steer(target_, phase_ == 1 ? Cfg::scaleTurnDps : 0.0f, 0.0f);
-    if (phase_ == 0) {
-      settleUs_ = absOf(angleDiffDeg(target_, yaw())) < 2.0f ? settleUs_ + dtUs_ : 0;
-      if (settleUs_ > 200000u) {
-        startPhase(1);
-        target_ = yaw();
-        scale_.belowMask = 0;
-        scale_.midCount = 0;
-        scale_.midSum = 0.0f;
-        scale_.lastSeen = false;
-      }
-      return;
-    }
+    steer(target_, Cfg::scaleTurnDps, 0.0f);
     if (scaleSightings_ < kScaleSightings && target_ - start < kScaleSpanDeg) return;
     robot_.motors.stop();
     if (scaleSightings_ == kScaleSightings) {
@@ -944,9 +941,12 @@ class SelfCalibration {
 #endif
     // away runs take the speeds in order, toward runs start with the fastest (so a robot that
     // starts near the wall backs off slowly first and never drives into it fast twice running)
+    return minOf(float(cfg_.speedsCentiRadS[runIndex()]) * 0.01f, 0.9f * maxFwdRadS_);
+  }
+  /// Which of the configured speeds this run drives at (also its point's index in the record).
+  uint8_t runIndex() const {
     const uint8_t n = cfg_.speedCount, k = uint8_t(run_ >> 1);
-    const uint8_t i = positioning_ ? uint8_t(n >> 1) : (runToward() ? uint8_t((k + n - 1) % n) : k);
-    return minOf(float(cfg_.speedsCentiRadS[i]) * 0.01f, 0.9f * maxFwdRadS_);
+    return positioning_ ? uint8_t(n >> 1) : (runToward() ? uint8_t((k + n - 1) % n) : k);
   }
   uint8_t runCount() const {
 #if ENCODERLESS_WITH_THESIS_MODE
@@ -1010,7 +1010,7 @@ class SelfCalibration {
       fail(Status::Outliers);
       return;
     }
-    addSpeedPoint(!toward, c, absOf(runFit_.rateCmPerS()));
+    addSpeedPoint(!toward, runIndex(), c, absOf(runFit_.rateCmPerS()));
     nextRun();
   }
 
@@ -1037,15 +1037,12 @@ class SelfCalibration {
   }
 #endif
 
-  void addSpeedPoint(bool backward, float c, float v) {
+  /// Point i of a direction: each speed runs once each way, so the points end up in the order
+  /// of the configured (ascending) speeds, all n of them, without sorting.
+  void addSpeedPoint(bool backward, uint8_t i, float c, float v) {
     const uint8_t d = backward ? kBackward : kForward;
-    SpeedPoint* p = rec_->speed[d];
-    uint8_t n = rec_->speedPointCount[d];
-    if (n >= kSpeedPointsMax) return;
-    // keep the points ascending by command
-    for (; n > 0 && p[n - 1].commandRadS > c; --n) p[n] = p[n - 1];
-    p[n].commandRadS = c;
-    p[n].speedCmS = v;
+    rec_->speed[d][i].commandRadS = c;
+    rec_->speed[d][i].speedCmS = v;
     rec_->speedPointCount[d]++;
   }
 
@@ -1060,8 +1057,8 @@ class SelfCalibration {
       // One gain for both directions, as the thesis stored it.
       const float k = speedSum_ / float(Cfg::thesisRuns);
       const float c = maxFwdRadS_ / 3.0f;
-      addSpeedPoint(false, c, c / k);
-      addSpeedPoint(true, c, c / k);
+      addSpeedPoint(false, 0, c, c / k);
+      addSpeedPoint(true, 0, c, c / k);
     }
 #endif
     rec_->stepsDone |= kStepLinearSpeed;
@@ -1096,7 +1093,7 @@ class SelfCalibration {
   uint16_t pulseUs_, edgePulseUs_, motorStartUs_;
   uint8_t failMotor_ = 0xFF, scaleSightings_ = 0;
   uint8_t phase_, side_, moving_, wallSeen_, run_, probe_;
-  bool edgeFound_, irFresh_, irPending_, positioning_, firstToward_, retuned_;
+  bool edgeFound_, irFresh_, irPending_, positioning_, firstToward_, retuned_, scaleTurn_;
   Pid pid_;
   TuningResult tuning_;  ///< valid once step D has run
   // The working objects of the steps, one step at a time: each is made (assigned a fresh object)
