@@ -67,24 +67,33 @@ namespace {
 // Rates as the driver gives them to the bias estimates in DMP mode: milli-deg/s counts.
 const float kK = 0.001f;
 int16_t mdps(float rateDps) { return int16_t(lroundf(rateDps * 1000.0f)); }
+
+// Sums samples in blocks of `len` as the driver does and hands each full one to `use`.
+template <typename Use>
+void sample(RateBlock& b, float rateDps, uint16_t len, Use use) {
+  b.add(mdps(rateDps));
+  if (b.n < len) return;
+  float m = 0, v = 0;
+  b.stats(kK, m, v);
+  b.clear();
+  use(m, v);
+}
 }  // namespace
 
 TEST_CASE("RateBlock: mean and variance from integer sums, saturating squares") {
   RateBlock b;
-  b.ref = 100;
-  const int16_t xs[] = {98, 100, 102, 104};
+  const int16_t xs[] = {2000, 2002, 2004, 2006};  // the first sample is the reference
   for (int16_t x : xs) b.add(x);
+  CHECK(b.ref == 2000);
   float m = 0, v = 0;
-  b.stats(m, v);
-  CHECK(m == doctest::Approx(1.0f));  // mean 101, relative to 100
-  CHECK(v == doctest::Approx(5.0f));  // population variance of 98, 100, 102, 104
-  RateBlock big;
-  big.ref = -32768;
-  for (int i = 0; i < 3; ++i) big.add(32767);
-  CHECK(big.sumSq == 0xFFFFFFFFu);  // saturated, not wrapped: reads as a huge spread
-  big.clear();
-  CHECK(big.n == 0);
-  CHECK(big.ref == -32768);
+  b.stats(0.5f, m, v);
+  CHECK(m == doctest::Approx(1001.5f));  // mean 2003 counts of 0.5 deg/s
+  CHECK(v == doctest::Approx(1.25f));    // population variance 5 counts^2
+  b.clear();
+  CHECK(b.n == 0);
+  b.add(-32768);
+  for (int i = 0; i < 3; ++i) b.add(32767);
+  CHECK(b.sumSq == 0xFFFFFFFFu);  // saturated, not wrapped: reads as a huge spread
 }
 
 TEST_CASE("RestCalibration: mean of a still window; restart on a bump; Moved; Timeout; settled") {
@@ -93,11 +102,13 @@ TEST_CASE("RestCalibration: mean of a still window; restart on a bump; Moved; Ti
   CHECK(c.status() == Status::NotStarted);
   c.config().windowS = 4.0f;
   Lcg n;
+  auto feed = [&](float r) { sample(b, r, c.segmentSamples(), [&](float m, float v) { c.addSegment(m, v); }); };
   SUBCASE("still") {
-    c.start(0, 0.005f, kK);
+    c.start(0, 0.005f);
+    CHECK(c.segmentSamples() == 100);
     uint32_t t = 0;
     for (int i = 0; i < 800; ++i) {
-      c.addSample(b, mdps(3.0f + 0.1f * n.next()));
+      feed(3.0f + 0.1f * n.next());
       t += 5000;
       c.poll(t);
     }
@@ -109,51 +120,57 @@ TEST_CASE("RestCalibration: mean of a still window; restart on a bump; Moved; Ti
     CHECK(float(c.windowSamples()) * 0.005f == doctest::Approx(4.0f).epsilon(0.01));
   }
   SUBCASE("bump then still") {
-    c.start(0, 0.005f, kK);
-    for (int i = 0; i < 300; ++i) c.addSample(b, mdps(3.0f + 0.1f * n.next()));
-    for (int i = 0; i < 20; ++i) c.addSample(b, mdps(30.0f));  // 0.1 s knock
-    for (int i = 0; i < 1000 && c.running(); ++i) c.addSample(b, mdps(3.0f + 0.1f * n.next()));
+    c.start(0, 0.005f);
+    for (int i = 0; i < 300; ++i) feed(3.0f + 0.1f * n.next());
+    for (int i = 0; i < 20; ++i) feed(30.0f);  // 0.1 s knock
+    for (int i = 0; i < 1000 && c.running(); ++i) feed(3.0f + 0.1f * n.next());
     CHECK(c.poll(10000000) == Status::Ok);
     CHECK(c.restarts() >= 1);  // two if the knock straddles a segment boundary
     CHECK(c.restarts() <= 2);
     CHECK(c.biasDps() == doctest::Approx(3.0f).epsilon(0.002));
   }
   SUBCASE("a slow push is seen in the spread of the segment means") {
-    c.start(0, 0.005f, kK);
-    for (int i = 0; i < 400; ++i) c.addSample(b, mdps(3.0f + 0.05f * n.next()));
-    for (int i = 0; i < 400 && c.running(); ++i) c.addSample(b, mdps(3.3f + 0.05f * n.next()));
+    c.start(0, 0.005f);
+    for (int i = 0; i < 400; ++i) feed(3.0f + 0.05f * n.next());
+    for (int i = 0; i < 400 && c.running(); ++i) feed(3.3f + 0.05f * n.next());
     CHECK(c.restarts() >= 1);
+    CHECK(c.running());
+  }
+  SUBCASE("an implausible offset is motion") {
+    c.start(0, 0.005f);
+    for (int i = 0; i < 800; ++i) feed(28.0f + 0.05f * n.next());
+    CHECK(c.restarts() == 8);
     CHECK(c.running());
   }
   SUBCASE("never still: Moved at the timeout") {
     c.config().timeoutS = 10.0f;
-    c.start(0, 0.005f, kK);
+    c.start(0, 0.005f);
     uint32_t t = 0;
     for (int i = 0; i < 2400; ++i) {
-      c.addSample(b, mdps(3.0f + 5.0f * sinf(float(i) * 0.01f)));
+      feed(3.0f + 5.0f * sinf(float(i) * 0.01f));
       t += 5000;
       c.poll(t);
     }
     CHECK(c.status() == Status::Moved);
   }
   SUBCASE("no samples: Timeout") {
-    c.start(1000, 0.005f, kK);
+    c.start(1000, 0.005f);
     CHECK(c.poll(5000000) == Status::Busy);
     CHECK(c.poll(1000 + 30000000) == Status::Timeout);
   }
   SUBCASE("settled criterion (DMP mode): a drifting window is not accepted") {
     c.config().timeoutS = 20.0f;
-    c.start(0, 0.005f, kK, true);
-    for (int i = 0; i < 2000; ++i) c.addSample(b, mdps(0.02f + 0.01f * n.next()));  // 1.2 deg/min
+    c.start(0, 0.005f, true);
+    for (int i = 0; i < 2000; ++i) feed(0.02f + 0.01f * n.next());  // 1.2 deg/min
     CHECK(c.running());
     CHECK(c.restarts() >= 2);
-    for (int i = 0; i < 2000 && c.running(); ++i) c.addSample(b, mdps(0.003f + 0.01f * n.next()));
+    for (int i = 0; i < 2000 && c.running(); ++i) feed(0.003f + 0.01f * n.next());
     CHECK(c.status() == Status::Ok);
     CHECK(fabsf(c.biasDps() - 0.003f) < 0.002f);
     CHECK(c.residualDriftDpm() > 0.0f);
   }
   SUBCASE("abort") {
-    c.start(0, 0.005f, kK);
+    c.start(0, 0.005f);
     c.abort();
     CHECK(c.status() == Status::Aborted);
     CHECK(c.residualDriftDpm() == 0.0f);
@@ -164,22 +181,22 @@ TEST_CASE("ZeroRateUpdate: only while stationary, after settling, on quiet block
   ZeroRateUpdate z;
   RateBlock b;
   float bias = 1.0f;
-  const uint16_t len = 100;  // 0.5 s at 200 Hz
   Lcg n;
+  // As the driver: samples are summed only while stationary; blocks of 0.5 s at 200 Hz.
   auto feed = [&](float r) {
-    if (z.addSample(b, mdps(r), len)) bias += z.endBlock(b, bias, kK, len);
+    if (z.stationary()) sample(b, r, 100, [&](float m, float v) { z.addBlock(m, v, bias); });
   };
   for (int i = 0; i < 1000; ++i) feed(1.2f);  // not stationary
   CHECK(bias == 1.0f);
   z.setStationary(true);
-  for (int i = 0; i < 99; ++i) feed(1.2f + 0.05f * n.next());  // settle 0.5 s
+  for (int i = 0; i < 199; ++i) feed(1.2f + 0.05f * n.next());  // the settle block, then most of one
   CHECK(bias == 1.0f);
   for (int i = 0; i < 200 * 60; ++i) feed(1.2f + 0.05f * n.next());  // 60 s
   CHECK(bias == doctest::Approx(1.2f).epsilon(0.01));  // 3 time constants of 20 s
   CHECK(z.updates() > 100);
-  const float before = bias;
   // Turning: not quiet. (The block in progress when it starts may still pass with a few turning
   // samples in it: at most a 0.025 share of its mean offset.)
+  const float before = bias;
   for (int i = 0; i < 2000; ++i) feed(5.0f);
   CHECK(std::fabs(bias - before) < 0.005f);
   CHECK(z.rejected() >= 19);
@@ -188,6 +205,13 @@ TEST_CASE("ZeroRateUpdate: only while stationary, after settling, on quiet block
   for (int i = 0; i < 2000; ++i) feed(before + (i % 2 ? 1.0f : -1.0f));  // vibrating: mean quiet, spread not
   CHECK(std::fabs(bias - turned) < 0.005f);
   CHECK(z.rejected() >= rejected + 19);
+  const uint32_t used = z.updates();
+  z.setStationary(false);
+  z.setStationary(true);  // a new stop: the first block is the settle time again
+  for (int i = 0; i < 100; ++i) feed(before);
+  CHECK(z.updates() == used);
+  for (int i = 0; i < 100; ++i) feed(before);
+  CHECK(z.updates() == used + 1);
 }
 
 TEST_CASE("dmpChunkLength: at most 16 bytes, never across a 256-byte bank, covers the image") {

@@ -169,7 +169,7 @@ class Mpu6050 {
   void calibrateAtRest(uint32_t nowUs) {
     block_.clear();
     zupt_.resync();  // the block is the calibration's until it ends
-    cal_.start(nowUs, periodS_, dpsPerCount_, dmp_ != nullptr, dmp_ ? 60.0f : 0.0f);
+    cal_.start(nowUs, periodS_, dmp_ != nullptr, dmp_ ? 60.0f : 0.0f);
     calPending_ = true;
   }
   /// Busy while calibrating, then Ok, Moved (kept moving until the timeout), Timeout (no data or,
@@ -241,7 +241,7 @@ class Mpu6050 {
     if (consecutiveFailures_ >= kFailuresBeforeReinit && state_ != State::Off) needReinit_ = true;
     return s;
   }
-  Status readRegs(uint8_t reg, uint8_t* buf, uint8_t len) { return noteBus(bus_.read(addr_, reg, buf, len)); }
+  ENCODERLESS_ALWAYS_INLINE Status readRegs(uint8_t reg, uint8_t* buf, uint8_t len) { return noteBus(bus_.read(addr_, reg, buf, len)); }
   Status writeReg(uint8_t reg, uint8_t v) { return noteBus(bus_.write(addr_, reg, &v, 1)); }
   /// Writes n (register, value) pairs in order; stops at the first failure.
   Status writePairs(const uint8_t* pairs, uint8_t n) {
@@ -253,7 +253,7 @@ class Mpu6050 {
   }
 
   // --- start-up ---
-  Status startCommon(uint32_t nowUs) {
+  ENCODERLESS_ALWAYS_INLINE Status startCommon(uint32_t nowUs) {
     now_ = nowUs;
     state_ = State::Off;
     memset(static_cast<void*>(&counters_), 0, sizeof(counters_));  // one call, not a store per field
@@ -272,7 +272,7 @@ class Mpu6050 {
     return lastError_ = cfg_.acceptUnknownIdentity || mpu6050::isKnownWhoAmI(id) ? Status::Ok : Status::WrongDevice;
   }
 
-  uint8_t userCtrlRun() const { return uint8_t(mpu6050::kUserFifoEn | (dmp_ ? mpu6050::kUserDmpEn : 0)); }
+  ENCODERLESS_ALWAYS_INLINE uint8_t userCtrlRun() const { return uint8_t(mpu6050::kUserFifoEn | (dmp_ ? mpu6050::kUserDmpEn : 0)); }
 
   Status configureRaw() {
     const uint8_t dlpf = cfg_.dlpfCfg;
@@ -314,13 +314,13 @@ class Mpu6050 {
   }
 
   /// Sample period in 125 us ticks (the 8 kHz gyro clock).
-  void setPeriod(uint16_t ticks) {
+  ENCODERLESS_ALWAYS_INLINE void setPeriod(uint16_t ticks) {
     periodTicks_ = ticks;
     periodS_ = float(ticks) * 125e-6f;
     static_assert(kZuptBlockS == 0.5f, "4000 ticks of 125 us");
     halfSecond_ = uint16_t(4000u / ticks);  // zero-rate update block (kZuptBlockS)
   }
-  uint32_t periodUs() const { return uint32_t(periodTicks_) * 125u; }
+  ENCODERLESS_ALWAYS_INLINE uint32_t periodUs() const { return uint32_t(periodTicks_) * 125u; }
 
   /// Reads back power, rate, filter and scale registers and the FIFO/DMP enables (2 transfers).
   Status configIntact(bool& intact) {
@@ -335,7 +335,7 @@ class Mpu6050 {
 
   Status resetFifoCommand() { return writeReg(mpu6050::kUserCtrl, uint8_t(userCtrlRun() | mpu6050::kUserFifoReset)); }
 
-  Status settle() {
+  ENCODERLESS_ALWAYS_INLINE Status settle() {
     if (!reached(now_, nextUs_)) return Status::Busy;
     const Status s = resetFifoCommand();
     if (s != Status::Ok) return s;
@@ -343,7 +343,7 @@ class Mpu6050 {
     return Status::NoData;
   }
 
-  void startRunning() {
+  ENCODERLESS_ALWAYS_INLINE void startRunning() {
     if (fresh_) {
       lastSampleHostUs_ = now_;
       fresh_ = false;
@@ -482,7 +482,7 @@ class Mpu6050 {
   }
 
   // --- running ---
-  uint32_t noDataUs() const {
+  ENCODERLESS_ALWAYS_INLINE uint32_t noDataUs() const {
     const uint32_t a = uint32_t(cfg_.noDataTimeoutMs) * 1000u, b = 5u * periodUs();
     return a > b ? a : b;
   }
@@ -549,7 +549,7 @@ class Mpu6050 {
 
   /// INT_STATUS overflow bit, a full FIFO, or a count that is not a whole number of items (looked at
   /// twice: the chip may have been writing one) -> FIFO reset. Ok if the FIFO can be read.
-  Status checkFifo(uint16_t& count) {
+  ENCODERLESS_ALWAYS_INLINE Status checkFifo(uint16_t& count) {
     uint8_t st = 0;
     Status s = readRegs(mpu6050::kIntStatus, &st, 1);
     if (s != Status::Ok) return s;
@@ -563,7 +563,7 @@ class Mpu6050 {
   }
 
   /// Reads `take` raw samples in transfers of whole samples and integrates their sum at once.
-  Status readRaw(uint16_t take, uint16_t& done) {
+  ENCODERLESS_ALWAYS_INLINE Status readRaw(uint16_t take, uint16_t& done) {
     const uint8_t size = itemSize_, chunk = size == 6 ? 30 : 32;
     uint16_t bytes = uint16_t(take * size);
     uint8_t buf[kMaxTransferBytes];
@@ -618,7 +618,7 @@ class Mpu6050 {
   }
 
   /// One raw FIFO sample (Z, or X Y Z): its Z counts; feeds the calibration or the zero-rate update.
-  int16_t rawSample(const uint8_t* p) {
+  ENCODERLESS_ALWAYS_INLINE int16_t rawSample(const uint8_t* p) {
     if (itemSize_ == 6) {
       axisA_ = mpu6050::be16(p);
       axisB_ = mpu6050::be16(p + 2);
@@ -629,12 +629,22 @@ class Mpu6050 {
     return z;
   }
 
-  /// One rate sample in counts for whichever bias estimate runs (at most one does).
-  void restSample(int16_t counts) {
-    if (cal_.running())
-      cal_.addSample(block_, counts);
-    else if (zupt_.addSample(block_, counts, halfSecond_))
-      yaw_.setBiasDps(yaw_.biasDps() + zupt_.endBlock(block_, yaw_.biasDps(), dpsPerCount_, halfSecond_));
+  /// One rate sample in counts for whichever bias estimate runs (at most one does): summed in the
+  /// block, whose statistics go to the calibration (a segment) or the zero-rate update when full.
+  ENCODERLESS_ALWAYS_INLINE void restSample(int16_t counts) {
+    const bool cal = cal_.running();
+    if (!cal && !zupt_.stationary()) return;
+    block_.add(counts);
+    if (block_.n < (cal ? cal_.segmentSamples() : halfSecond_)) return;
+    float mean, var;
+    block_.stats(dpsPerCount_, mean, var);
+    block_.clear();
+    if (cal) {
+      cal_.addSegment(mean, var);
+    } else {
+      float b = yaw_.biasDps();
+      if (zupt_.addBlock(mean, var, b)) yaw_.setBiasDps(b);
+    }
   }
 
   /// One DMP packet; FifoOverflow if it cannot be a valid packet (misaligned).
@@ -670,7 +680,7 @@ class Mpu6050 {
     return Status::Ok;
   }
 
-  void applyCalibration() {
+  ENCODERLESS_ALWAYS_INLINE void applyCalibration() {
     calPending_ = false;
     // The accepted window was integrated with the old bias while the robot was still: take that
     // error back out of the yaw.

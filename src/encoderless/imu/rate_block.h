@@ -7,20 +7,24 @@
 
 #include <stdint.h>
 
+#include "../core/numeric.h"
+
 namespace encoderless {
 
 struct RateBlock {
   int32_t sum = 0;     ///< of (x - ref)
   uint32_t sumSq = 0;  ///< of (x - ref)^2, saturating (a saturated block reads as moving)
   uint16_t n = 0;      ///< samples
-  int16_t ref = 0;     ///< reference the deviations are taken from (keeps float variance exact)
+  int16_t ref = 0;     ///< the block's first sample: deviations from it keep the float variance exact
 
-  void clear() {
+  ENCODERLESS_ALWAYS_INLINE void clear() {
     sum = 0;
     sumSq = 0;
     n = 0;
   }
+  /// Adds x; the first sample of a block becomes its reference.
   void add(int16_t x) {
+    if (n == 0) ref = x;
     const int32_t d = int32_t(x) - ref;
     sum += d;
     const uint16_t a = uint16_t(d < 0 ? -d : d);  // |d| <= 65535
@@ -28,12 +32,15 @@ struct RateBlock {
     sumSq = s < sumSq ? 0xFFFFFFFFu : s;
     ++n;
   }
-  /// Mean (counts, of x - ref) and population variance (counts^2, never negative); n must be > 0.
-  void stats(float& mean, float& variance) const {
+  /// Mean rate (deg/s) and population variance ((deg/s)^2, never negative) of the block, with
+  /// dpsPerCount deg/s per count; n must be > 0. The only float work of a block.
+  void stats(float dpsPerCount, float& meanDps, float& varDps) const {
     const float inv = 1.0f / float(n);
-    mean = float(sum) * inv;
-    const float v = float(sumSq) * inv - mean * mean;
-    variance = v > 0.0f ? v : 0.0f;
+    const float m = float(sum) * inv;
+    float v = float(sumSq) * inv - m * m;
+    if (v < 0.0f) v = 0.0f;
+    meanDps = (m + float(ref)) * dpsPerCount;
+    varDps = v * dpsPerCount * dpsPerCount;
   }
 };
 

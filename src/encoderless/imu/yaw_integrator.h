@@ -29,7 +29,7 @@ class YawIntegrator {
 
   /// One measured rotation increment (deg, as the sensor saw it, bias not removed) over dtS > 0
   /// seconds of sensor time: yaw += (deltaDeg - bias * dtS) * scale; rateDps() becomes its rate.
-  void addDelta(float deltaDeg, float dtS) {
+  ENCODERLESS_ALWAYS_INLINE void addDelta(float deltaDeg, float dtS) {
     const float d = (deltaDeg - biasDps_ * dtS) * scale_;
     accumulate(d);
     lastDeg_ = d;
@@ -44,19 +44,19 @@ class YawIntegrator {
   }
 
   /// Adds a correction in degrees (e.g. after a bias estimate improved for a window already integrated).
-  void adjust(float deg) { accumulate(deg); }
+  ENCODERLESS_ALWAYS_INLINE void adjust(float deg) { accumulate(deg); }
 
   /// Continuous yaw, degrees, CCW positive.
-  float yawDeg() const { return float(whole_) + frac_; }
+  ENCODERLESS_ALWAYS_INLINE float yawDeg() const { return float(whole_) + frac_; }
   /// Corrected yaw rate of the last increment, deg/s (0 before one). Divides only when asked.
   float rateDps() const { return lastS_ > 0.0f ? lastDeg_ / lastS_ : 0.0f; }
 
-  void setBiasDps(float b) { biasDps_ = b; }
-  float biasDps() const { return biasDps_; }
+  ENCODERLESS_ALWAYS_INLINE void setBiasDps(float b) { biasDps_ = b; }
+  ENCODERLESS_ALWAYS_INLINE float biasDps() const { return biasDps_; }
   /// Multiplies every corrected increment (1 = none; 1/1.02 for a gyro that reads 2 % high;
   /// negative for a chip mounted upside down).
-  void setScale(float s) { scale_ = s; }
-  float scale() const { return scale_; }
+  ENCODERLESS_ALWAYS_INLINE void setScale(float s) { scale_ = s; }
+  ENCODERLESS_ALWAYS_INLINE float scale() const { return scale_; }
 
  private:
   void accumulate(float d) {
