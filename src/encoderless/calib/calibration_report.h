@@ -17,50 +17,35 @@
 namespace encoderless {
 
 namespace detail {
-/// One printed number of the report: the text before it (entry `text` of the packed texts below), the float
-/// field at byte `offset` of the record (kReportNoValue: text only), and its decimals; kReportEol
-/// in `digits` ends the line after it. A table walked by one loop: each print call written out is
-/// ~25 bytes of AVR code.
-struct ReportItem {
-  uint8_t text, offset, digits;
-};
-constexpr uint8_t kReportNoValue = 0xFF;
-constexpr uint8_t kReportEol = 0x80;
+// The report as text in flash with a few escapes, walked by one small interpreter (each print call
+// written out is ~25 bytes of AVR code; the escapes are 2-3 bytes of text):
+//   kFmtFloat, offset + 1, digits   the float at that byte offset of the record, with that many decimals
+//   kFmtPulse, offset + 1           the uint16_t at that offset
+// (offset + 1, so that offset 0 is not the text's end)
+//   '\n'                        end of line
+constexpr char kFmtFloat = '\x01';
+constexpr char kFmtPulse = '\x02';
 
 template <class Out>
-void printReportItems(Out& out, const CalibrationRecord& r, uint8_t from, uint8_t to) {
-  static const ReportItem kItems[]
-#if defined(__AVR__)
-      PROGMEM
-#endif
-      = {
-          {0, offsetof(CalibrationRecord, gyroBiasDps), 3},           // 0: gyro line
-          {1, offsetof(CalibrationRecord, gyroScale), 4 | kReportEol},
-          {2, offsetof(CalibrationRecord, pidKu), 2},                 // 2: PID line, after the rule
-          {3, offsetof(CalibrationRecord, pidTuS), 3},
-          {4, offsetof(CalibrationRecord, pidKp), 3},
-          {5, offsetof(CalibrationRecord, pidKi), 3},
-          {6, offsetof(CalibrationRecord, pidKd), 4 | kReportEol},
-          {7, offsetof(CalibrationRecord, irKVoltCm), 2},             // 7: IR line
-          {8, offsetof(CalibrationRecord, irCVolt), 3},
-          {9, kReportNoValue, kReportEol},
-      };
-  for (; from < to; ++from) {
-    ReportItem it;
-#if defined(__AVR__)
-    memcpy_P(&it, &kItems[from], sizeof it);
-#else
-    it = kItems[from];
-#endif
-    out.print(packedFlashString(ENCODERLESS_FSTR("gyro: bias \0 deg/s, scale \0 from Ku \0 1/s, Tu \0 s: Kp \0"
-                                                 " 1/s, Ki \0 1/s^2, Kd \0IR: K \0 V*cm, C \0 V"),
-                                it.text));
-    if (it.offset != kReportNoValue) {
-      float v;
-      memcpy(&v, reinterpret_cast<const uint8_t*>(&r) + it.offset, sizeof v);
-      out.print(v, it.digits & 0x0F);
+void printFormat(Out& out, const void* base, const char* fmt) {
+  const uint8_t* b = static_cast<const uint8_t*>(base);
+  for (char c; (c = flashByte(fmt++)) != 0;) {
+    if (c == '\n') {
+      out.println();
+    } else if (c == kFmtFloat || c == kFmtPulse) {
+      const uint8_t offset = uint8_t(uint8_t(flashByte(fmt++)) - 1);
+      if (c == kFmtFloat) {
+        float v;
+        memcpy(&v, b + offset, sizeof v);
+        out.print(v, uint8_t(flashByte(fmt++)));
+      } else {
+        uint16_t v;
+        memcpy(&v, b + offset, sizeof v);
+        out.print(unsigned(v));
+      }
+    } else {
+      out.print(c);
     }
-    if (it.digits & kReportEol) out.println();
   }
 }
 }  // namespace detail
@@ -68,6 +53,7 @@ void printReportItems(Out& out, const CalibrationRecord& r, uint8_t from, uint8_
 /// Prints the record over several lines. Blocks on the output only.
 template <class Out>
 void printCalibration(Out& out, const CalibrationRecord& r) {
+  using detail::printFormat;
   out.print(ENCODERLESS_FSTR("calibration: "));
   if (r.stepsDone == 0) {
     out.print(ENCODERLESS_FSTR("defaults (nothing measured on this robot)"));
@@ -82,35 +68,36 @@ void printCalibration(Out& out, const CalibrationRecord& r) {
     if (r.stepsDone & kStepThesisMode) out.print(ENCODERLESS_FSTR(" (thesis mode)"));
   }
   out.println();
-  detail::printReportItems(out, r, 0, 2);
+  // Offsets (+ 1) as bytes in the texts: every field sits below 176, the record's size.
+  static_assert(offsetof(CalibrationRecord, gyroScale) == 4 && offsetof(CalibrationRecord, pidKp) == 72 &&
+                    offsetof(CalibrationRecord, pidKi) == 76 && offsetof(CalibrationRecord, pidKd) == 80 &&
+                    offsetof(CalibrationRecord, pidKu) == 84 && offsetof(CalibrationRecord, pidTuS) == 88 &&
+                    offsetof(CalibrationRecord, irKVoltCm) == 156 && offsetof(CalibrationRecord, irCVolt) == 160 &&
+                    offsetof(ServoSideCalib, topRateRadS) == 4 && offsetof(ServoSideCalib, deadZonePulseUs) == 10 &&
+                    offsetof(ServoSideCalib, topPulseUs) == 12,
+                "the report's texts give these offsets as numbers");
+  printFormat(out, &r, reinterpret_cast<const char*>(ENCODERLESS_FSTR("gyro: bias \x01\x01\x03 deg/s, scale \x01\x05\x04\n")));
   for (uint8_t k = 0; k < 4; ++k) {  // left forward, left backward, right forward, right backward
-    const ServoSideCalib& s = r.servo[k >> 1][k & 1];
     out.print(k < 2 ? ENCODERLESS_FSTR("left  motor ") : ENCODERLESS_FSTR("right motor "));
     out.print((k & 1) ? ENCODERLESS_FSTR("backward: ") : ENCODERLESS_FSTR("forward:  "));
-    for (uint8_t e = 0; e < 2; ++e) {  // the dead-zone edge, then the top
-      out.print(e ? ENCODERLESS_FSTR(", top ") : ENCODERLESS_FSTR("dead zone edge "));
-      out.print(unsigned(e ? s.topPulseUs : s.deadZonePulseUs));
-      out.print(ENCODERLESS_FSTR(" us ("));
-      out.print(e ? s.topRateRadS : s.deadZoneRateRadS, 3);
-      out.print(ENCODERLESS_FSTR(" rad/s)"));
-    }
-    out.println();
+    printFormat(out, &r.servo[k >> 1][k & 1],
+                reinterpret_cast<const char*>(ENCODERLESS_FSTR(
+                    "dead zone edge \x02\x0B us (\x01\x01\x03 rad/s), top \x02\x0D us (\x01\x05\x03 rad/s)\n")));
   }
   out.print(ENCODERLESS_FSTR("yaw PID: "));
   out.print(toString(TuningRule(r.pidRule)));
-  detail::printReportItems(out, r, 2, 7);
+  printFormat(out, &r, reinterpret_cast<const char*>(ENCODERLESS_FSTR(
+                           " from Ku \x01\x55\x02 1/s, Tu \x01\x59\x03 s: Kp \x01\x49\x03 1/s, Ki \x01\x4D\x03"
+                           " 1/s^2, Kd \x01\x51\x04\n")));
   for (uint8_t d = 0; d < 2; ++d) {
     out.print(d ? ENCODERLESS_FSTR("speed backward:") : ENCODERLESS_FSTR("speed forward:"));
     for (uint8_t i = 0; i < r.speedPointCount[d] && i < kSpeedPointsMax; ++i) {
       out.print(i ? ENCODERLESS_FSTR(", ") : ENCODERLESS_FSTR(" "));
-      out.print(r.speed[d][i].commandRadS, 2);
-      out.print(ENCODERLESS_FSTR(" rad/s -> "));
-      out.print(r.speed[d][i].speedCmS, 2);
-      out.print(ENCODERLESS_FSTR(" cm/s"));
+      printFormat(out, &r.speed[d][i], reinterpret_cast<const char*>(ENCODERLESS_FSTR("\x01\x01\x02 rad/s -> \x01\x05\x02 cm/s")));
     }
     out.println();
   }
-  detail::printReportItems(out, r, 7, 10);
+  printFormat(out, &r, reinterpret_cast<const char*>(ENCODERLESS_FSTR("IR: K \x01\x9D\x02 V*cm, C \x01\xA1\x03 V\n")));
 }
 
 }  // namespace encoderless
