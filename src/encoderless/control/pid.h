@@ -111,7 +111,7 @@ class Pid {
   ENCODERLESS_ALWAYS_INLINE static bool gainOk(float v) { return bitsOf(v) < 0x7F800000UL || bitsOf(v) == 0x80000000UL; }  // >= 0 (or -0), finite
 
   // out clamped to the output limit; non-finite gives 0.
-  ENCODERLESS_ALWAYS_INLINE float limitOutput(float out) const {
+  float limitOutput(float out) const {
     if (magnitudeBits(out) > bitsOf(outLimit_)) out = __builtin_copysignf(outLimit_, out);
     return isFiniteF(out) ? out : 0.0f;
   }

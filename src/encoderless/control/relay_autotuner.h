@@ -69,7 +69,11 @@ class RelayAutotuner {
   /// InvalidArgument if the configuration cannot work.
   Status begin(uint32_t nowUs, float targetDeg) {
     status_ = Status::InvalidArgument;
-    if (!(d_ > 0.0f) || !(h_ >= 0.0f) || cycles_ == 0 || !isFiniteF(targetDeg) || !isFiniteF(slope_)) return status_;
+    // d > 0, h >= 0 (or -0) and finite, a finite slope, as integer tests of the bits
+    const uint32_t hBits = bitsOf(h_);
+    if (!isPositiveFinite(d_) || !(hBits < 0x7F800000UL || hBits == 0x80000000UL) || cycles_ == 0 ||
+        !isFiniteF(targetDeg) || !isFiniteF(slope_))
+      return status_;
     status_ = Status::Busy;
     target_ = targetDeg;
     startUs_ = cycleStartUs_ = lastSampleUs_ = nowUs;

@@ -126,7 +126,7 @@ struct TuningResult {
 };
 
 /// Fill rule and gains of a result from its Ku and Tu (leaves gains zero unless status is Ok).
-inline void applyRule(TuningResult& r, TuningRule rule) {
+ENCODERLESS_ALWAYS_INLINE inline void applyRule(TuningResult& r, TuningRule rule) {
   r.rule = rule;
   r.gains = gainsFor(r.status == Status::Ok ? rule : TuningRule::None, r.ultimateGain, r.ultimatePeriodS);
 }

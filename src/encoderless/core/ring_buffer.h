@@ -22,12 +22,12 @@ class RingBuffer {
 
   /// Append; when full the oldest element is overwritten. Returns false if one was dropped.
   bool push(const T& v) {
-    data_[uint8_t((head_ + count_) % N)] = v;
+    data_[slot(count_)] = v;
     if (count_ < N) {
       ++count_;
       return true;
     }
-    head_ = uint8_t((head_ + 1) % N);
+    head_ = slot(1);
     return false;
   }
 
@@ -35,18 +35,25 @@ class RingBuffer {
   bool pop(T& out) {
     if (count_ == 0) return false;
     out = data_[head_];
-    head_ = uint8_t((head_ + 1) % N);
+    head_ = slot(1);
     --count_;
     return true;
   }
 
   /// i = 0 is the oldest element; i must be < size().
-  const T& operator[](uint8_t i) const { return data_[uint8_t((head_ + i) % N)]; }
-  T& operator[](uint8_t i) { return data_[uint8_t((head_ + i) % N)]; }
+  const T& operator[](uint8_t i) const { return data_[slot(i)]; }
+  T& operator[](uint8_t i) { return data_[slot(i)]; }
   const T& oldest() const { return (*this)[0]; }
   const T& newest() const { return (*this)[uint8_t(count_ - 1)]; }
 
  private:
+  // Index of the i-th element from the head, i <= N: head_ < N, so one subtraction wraps it (a
+  // % N is a division call on AVR unless N is a power of two).
+  __attribute__((always_inline)) uint8_t slot(uint8_t i) const {
+    const uint16_t j = uint16_t(head_ + i);
+    return uint8_t(j >= N ? j - N : j);
+  }
+
   T data_[N] = {};
   uint8_t head_ = 0;
   uint8_t count_ = 0;

@@ -8,7 +8,7 @@
 namespace encoderless {
 
 /// Microseconds from `then` to `now`, correct across the uint32_t wrap.
-constexpr uint32_t elapsedUs(uint32_t now, uint32_t then) { return uint32_t(now - then); }
+__attribute__((always_inline)) constexpr uint32_t elapsedUs(uint32_t now, uint32_t then) { return uint32_t(now - then); }
 
 /// Seconds from `then` to `now` as float. (Out of line on AVR: a conversion and a multiplication
 /// are ~30 bytes at every call.)
@@ -18,7 +18,7 @@ __attribute__((noinline))
 constexpr float elapsedS(uint32_t now, uint32_t then) { return float(uint32_t(now - then)) * 1e-6f; }
 
 /// True once `now` has reached or passed `deadline` (valid while they are < 35 min apart).
-constexpr bool reached(uint32_t now, uint32_t deadline) { return int32_t(uint32_t(now - deadline)) >= 0; }
+__attribute__((always_inline)) constexpr bool reached(uint32_t now, uint32_t deadline) { return int32_t(uint32_t(now - deadline)) >= 0; }
 
 /// Seconds to whole microseconds (s >= 0).
 constexpr uint32_t secondsToUs(float s) { return uint32_t(s * 1e6f + 0.5f); }
