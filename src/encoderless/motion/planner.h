@@ -169,21 +169,20 @@ class MotionPlanner {
       if (settling && st_.holdS >= cfg_.turnSettleS) return finish();
       if (stalling && st_.holdS >= cfg_.stallTimeS) return fail(Status::Stalled);
       pidTarget = yawDeg + clamp(togo, -170.0f, 170.0f);
-    } else if (timed) {
-      if (k == SegmentKind::Pause) return Status::Busy;
-      feedForwardDps = st_.seg.yawRateDps;
-      st_.currentTarget += feedForwardDps * dtS;
-      const float dv = cfg_.accelCmS2 * dtS;
-      v = st_.speedCmS + clamp(st_.seg.speedCmS - st_.speedCmS, -dv, dv);
-      pidTarget = st_.currentTarget;
-    } else {  // Straight, Arc
-      const float remainingCm = absOf(st_.seg.distanceCm) - st_.doneCm;
+    } else if (k == SegmentKind::Pause) {
+      return Status::Busy;
+    } else {
+      // Straight, Arc and Drive share one path: a drive is a path with no end (it starts from
+      // rest, after a halt, so its ramp is the same ramp in) whose heading moves with time.
+      const bool drive = timed;
+      const float remainingCm = drive ? 3e38f : absOf(st_.seg.distanceCm) - st_.doneCm;
       v = rampSpeed(dtS, remainingCm);
       // End when the next step would pass the goal by more than it falls short now.
       if (0.5f * v * dtS >= remainingCm) return finish();
-      st_.currentTarget = st_.targetDeg + st_.degPerCm * st_.doneCm;
-      feedForwardDps = st_.degPerCm * v;
-      v = __builtin_copysignf(v, st_.seg.distanceCm);
+      const float progress = drive ? elapsedS(nowUs, st_.segStartUs) : st_.doneCm;  // s or cm
+      st_.currentTarget = st_.targetDeg + st_.headingRate * progress;
+      feedForwardDps = drive ? st_.headingRate : st_.headingRate * v;
+      v = __builtin_copysignf(v, drive ? st_.seg.speedCmS : st_.seg.distanceCm);
       pidTarget = st_.currentTarget;
     }
     command(v, feedForwardDps, dtS, yawDeg, pidTarget);
@@ -277,7 +276,7 @@ class MotionPlanner {
     // A turn aims at its end from the start; a path's target moves along it from targetDeg.
     st_.currentTarget = st_.targetDeg + (k == SegmentKind::Turn ? s.headingDeltaDeg : 0.0f);
     const float total = absOf(s.distanceCm);
-    st_.degPerCm = isPath(k) && total > 0.0f ? s.headingDeltaDeg / total : 0.0f;
+    st_.headingRate = k == SegmentKind::Drive ? s.yawRateDps : (isPath(k) && total > 0.0f ? s.headingDeltaDeg / total : 0.0f);
     const float m = motors_.maxYawRateDps();
     const float limit = cfg_.turnRateLimitDps > 0.0f && cfg_.turnRateLimitDps < m ? cfg_.turnRateLimitDps : m;
     pid_.reset();
@@ -288,7 +287,8 @@ class MotionPlanner {
     if (k == SegmentKind::Pause) halt();
     if (k != SegmentKind::Drive && k != SegmentKind::Pause) {
       const float v = s.speedCmS;  // 0 for a turn, whose distance is 0 too
-      const float expectS = total / maxOf(maxOf(v, cfg_.minSpeedCmS), 0.01f) + v / cfg_.accelCmS2 +
+      // (The ramp never makes a path faster than asked, so its own speed sets the time.)
+      const float expectS = total / maxOf(v, 0.01f) + v / cfg_.accelCmS2 +
                             absOf(s.headingDeltaDeg) / maxOf(0.5f * limit, 1.0f) + (k == SegmentKind::Turn ? 1.0f : 0.0f);
       limitS = cfg_.timeoutFactor * expectS + cfg_.timeoutMarginS;
     }
@@ -300,10 +300,10 @@ class MotionPlanner {
   // root is only taken on the ramp out.
   ENCODERLESS_PLANNER_NOCLONE float rampSpeed(float dtS, float remainingCm) const {
     const float a = cfg_.accelCmS2;
-    float v = st_.seg.speedCmS;
+    float v = absOf(st_.seg.speedCmS);  // a drive's is signed
     const float room = 2.0f * a * maxOf(remainingCm, 0.0f);
     if (v * v > room) v = sqrtf(room);
-    v = maxOf(v, minOf(cfg_.minSpeedCmS, st_.seg.speedCmS));
+    v = maxOf(v, minOf(cfg_.minSpeedCmS, absOf(st_.seg.speedCmS)));
     return minOf(v, absOf(st_.speedCmS) + a * dtS);
   }
 
@@ -357,7 +357,8 @@ class MotionPlanner {
     uint32_t limitUs;  // see update()
     float holdS;       // s
     // targetDeg: the heading target when idle, and a running segment's start
-    float targetDeg, currentTarget, lastYaw, rateDps, degPerCm;  // deg, deg/s, deg/cm
+    float targetDeg, currentTarget, lastYaw, rateDps;  // deg, deg/s
+    float headingRate;  // heading target change: deg per cm of a path, deg/s of a drive
     float doneCm, speedCmS, lastSpeedCmS;                        // cm, cm/s
     Status status;
     bool running, begun, lastSaturated, carry, holdSettle;
