@@ -78,7 +78,7 @@ inline float dpsPerLsb(uint8_t fsSel) {
 }
 /// DMP mode feeds the calibration and the zero-velocity update in milli-deg/s.
 constexpr float kDmpDpsPerCount = 0.001f;
-inline int16_t be16(const uint8_t* p) { return int16_t(uint16_t(p[0]) << 8 | p[1]); }
+ENCODERLESS_ALWAYS_INLINE inline int16_t be16(const uint8_t* p) { return int16_t(uint16_t(p[0]) << 8 | p[1]); }
 }  // namespace mpu6050
 
 template <typename Bus>
@@ -169,7 +169,7 @@ class Mpu6050 {
   void calibrateAtRest(uint32_t nowUs) {
     block_.clear();
     zupt_.resync();  // the block is the calibration's until it ends
-    cal_.start(nowUs, periodS_, dmp_ != nullptr, dmp_ ? 60.0f : 0.0f);
+    cal_.start(nowUs, periodS_, dmp_ != nullptr);
     calPending_ = true;
   }
   /// Busy while calibrating, then Ok, Moved (kept moving until the timeout), Timeout (no data or,
@@ -217,7 +217,7 @@ class Mpu6050 {
     if (state_ == State::Off) return Status::NotStarted;
     if (state_ == State::Failed) return Status::VerifyFailed;
     if (backoff_) {
-      if (!reached(now_, nextUs_)) return lastError_;
+      if (!due()) return lastError_;
       backoff_ = false;
     }
     if (needReinit_) return reinit();
@@ -225,6 +225,10 @@ class Mpu6050 {
     if (state_ == State::Running) return poll();
     return dmp_ ? dmp_(*this, 0, nullptr) : Status::NotStarted;
   }
+
+  // One deadline serves the settle and reset waits, the next configuration check and the back-off.
+  void deadlineIn(uint32_t us) { nextUs_ = now_ + us; }
+  bool due() const { return reached(now_, nextUs_); }
 
   // --- bus access: every failure is counted and starts the back-off ---
   Status noteBus(Status s) {
@@ -236,12 +240,12 @@ class Mpu6050 {
     lastError_ = s;
     if (consecutiveFailures_ < 255) ++consecutiveFailures_;
     const uint8_t shift = consecutiveFailures_ > 8 ? 7 : uint8_t(consecutiveFailures_ - 1);
-    nextUs_ = now_ + (uint32_t(1000) << shift);  // the state's own deadline is past or irrelevant
+    deadlineIn(uint32_t(1000) << shift);  // the state's own deadline is past or irrelevant
     backoff_ = true;
     if (consecutiveFailures_ >= kFailuresBeforeReinit && state_ != State::Off) needReinit_ = true;
     return s;
   }
-  ENCODERLESS_ALWAYS_INLINE Status readRegs(uint8_t reg, uint8_t* buf, uint8_t len) { return noteBus(bus_.read(addr_, reg, buf, len)); }
+  Status readRegs(uint8_t reg, uint8_t* buf, uint8_t len) { return noteBus(bus_.read(addr_, reg, buf, len)); }
   Status writeReg(uint8_t reg, uint8_t v) { return noteBus(bus_.write(addr_, reg, &v, 1)); }
   /// Writes n (register, value) pairs in order; stops at the first failure.
   Status writePairs(const uint8_t* pairs, uint8_t n) {
@@ -278,7 +282,7 @@ class Mpu6050 {
     const uint8_t dlpf = cfg_.dlpfCfg;
     const bool fast = dlpf == 0 || dlpf == 7;  // 8 kHz gyro rate without the DLPF, else 1 kHz
     const uint16_t want = cfg_.sampleRateHz == 0 ? 1 : cfg_.sampleRateHz;
-    uint32_t div = ((fast ? 8000u : 1000u) + want / 2) / want;
+    uint16_t div = uint16_t(((fast ? 8000u : 1000u) + want / 2u) / want);  // <= 40767: 16 bits do
     div = div == 0 ? 0 : div - 1;
     if (div > 255) div = 255;
     const uint8_t fsSel = mpu6050::fsSelFor(cfg_.fullScaleDps);
@@ -294,7 +298,7 @@ class Mpu6050 {
     if (s != Status::Ok) return s;
     if (!intact) return lastError_ = Status::VerifyFailed;
     state_ = State::Settling;
-    nextUs_ = now_ + uint32_t(cfg_.wakeSettleMs) * 1000u;
+    deadlineIn(uint32_t(cfg_.wakeSettleMs) * 1000u);
     return Status::Ok;
   }
 
@@ -336,7 +340,7 @@ class Mpu6050 {
   Status resetFifoCommand() { return writeReg(mpu6050::kUserCtrl, uint8_t(userCtrlRun() | mpu6050::kUserFifoReset)); }
 
   ENCODERLESS_ALWAYS_INLINE Status settle() {
-    if (!reached(now_, nextUs_)) return Status::Busy;
+    if (!due()) return Status::Busy;
     const Status s = resetFifoCommand();
     if (s != Status::Ok) return s;
     startRunning();
@@ -351,9 +355,7 @@ class Mpu6050 {
       fillGap(true);  // after a re-initialisation even the DMP lost its reference
     }
     state_ = State::Running;
-    nextUs_ = now_ + uint32_t(cfg_.configCheckMs) * 1000u;
-    havePrevYaw_ = false;
-    dmpGapS_ = 0.0f;
+    deadlineIn(uint32_t(cfg_.configCheckMs) * 1000u);
   }
 
   Status reinit() {
@@ -369,7 +371,7 @@ class Mpu6050 {
       needReinit_ = true;
       if (!backoff_) {  // not a bus failure (e.g. registers did not stick): still do not hammer
         backoff_ = true;
-        nextUs_ = now_ + 10000u;
+        deadlineIn(10000u);
       }
       return s;
     }
@@ -388,20 +390,20 @@ class Mpu6050 {
     const Status s = writeReg(mpu6050::kPwrMgmt1, mpu6050::kPwrDeviceReset);
     if (s != Status::Ok) return s;
     state_ = State::DmpResetWait;
-    nextUs_ = now_ + kDeviceResetWaitUs;
+    deadlineIn(kDeviceResetWaitUs);
     signalResetDone_ = false;
     return Status::Ok;
   }
 
   Status dmpAfterReset() {
-    if (!reached(now_, nextUs_)) return Status::Busy;
+    if (!due()) return Status::Busy;
     const bool v20 = firmware_ == DmpFirmware::MotionApps20;
     if (!v20 && !signalResetDone_) {
       // 6.12 loaders reset the signal paths and wait again before configuring.
       const Status s = writeReg(mpu6050::kUserCtrl, 0x07);
       if (s != Status::Ok) return s;
       signalResetDone_ = true;
-      nextUs_ = now_ + kDeviceResetWaitUs;
+      deadlineIn(kDeviceResetWaitUs);
       return Status::Busy;
     }
     setPeriod(v20 ? uint16_t(40 * (1 + cfg_.dmpRateDivider)) : 80);
@@ -477,6 +479,8 @@ class Mpu6050 {
                    uint8_t(mpu6050::kUserFifoEn | mpu6050::kUserDmpReset | mpu6050::kUserFifoReset));
     if (s == Status::Ok) s = resetFifoCommand();
     if (s != Status::Ok) return s;
+    havePrevYaw_ = false;
+    dmpGapS_ = 0.0f;
     startRunning();
     return Status::NoData;
   }
@@ -521,8 +525,8 @@ class Mpu6050 {
   Status poll() {
     if (fifoSuspect_) return resetFifo();
     Status s;
-    if (cfg_.configCheckMs && reached(now_, nextUs_)) {
-      nextUs_ = now_ + uint32_t(cfg_.configCheckMs) * 1000u;
+    if (cfg_.configCheckMs && due()) {
+      deadlineIn(uint32_t(cfg_.configCheckMs) * 1000u);
       bool intact = true;
       s = configIntact(intact);
       if (s != Status::Ok) return s;
@@ -689,38 +693,41 @@ class Mpu6050 {
     yaw_.setBiasDps(bias);
   }
 
+  // Order matters on the AVR: members within 64 bytes of the start are one instruction away
+  // (ldd/std), the rest need pointer arithmetic at every use. The per-update ones come first.
   Bus& bus_;
   uint8_t addr_;
-  Mpu6050Config cfg_;
-  YawIntegrator yaw_;
-  RestCalibration cal_;
-  ZeroRateUpdate zupt_;
-  RateBlock block_;  // shared by the calibration and the zero-velocity update (never both at once)
-  Mpu6050Counters counters_;
-  float periodS_ = 0.005f;
-  float dpsPerCount_ = 1.0f / 65.5f;
-  float prevYawDeg_ = 0.0f;
-  float dmpGapS_ = 0.0f;
-  uint32_t now_ = 0;
-  uint32_t nextUs_ = 0;  // deadline of the state: settle or reset wait, next config check, or back-off end
-  uint32_t lastSampleHostUs_ = 0;
-  const uint8_t* image_ = nullptr;
-  DmpFn dmp_ = nullptr;
-  uint16_t imageLength_ = 0;
-  uint16_t uploadPos_ = 0;
-  uint16_t periodTicks_ = 40;
-  uint16_t halfSecond_ = 100;  // samples per kZuptBlockS
-  int16_t axisA_ = 0, axisB_ = 0;  // raw mode: X and Y counts; DMP mode: pitch and roll, 0.01 deg
   State state_ = State::Off;
   Status lastError_ = Status::Ok;
-  DmpFirmware firmware_ = DmpFirmware::MotionApps20;
-  uint8_t whoAmI_ = 0;
   uint8_t itemSize_ = 2;
-  uint8_t power_[3] = {0, 0, 0};    // USER_CTRL 0, PWR_MGMT_1 clock, PWR_MGMT_2 0 as written
-  uint8_t rate_[4] = {0, 0, 0, 0};  // SMPLRT_DIV, CONFIG, GYRO_CONFIG, ACCEL_CONFIG 0 as written
   uint8_t consecutiveFailures_ = 0;
   bool backoff_ = false, needReinit_ = false, fifoSuspect_ = false, fresh_ = true;
   bool havePrevYaw_ = false, signalResetDone_ = false, verifyRetry_ = false, calPending_ = false;
+  uint32_t now_ = 0;
+  uint32_t nextUs_ = 0;  // deadline of the state: settle or reset wait, next config check, or back-off end
+  uint32_t lastSampleHostUs_ = 0;
+  float dpsPerCount_ = 1.0f / 65.5f;
+  float periodS_ = 0.005f;
+  uint16_t periodTicks_ = 40;
+  uint16_t halfSecond_ = 100;  // samples per kZuptBlockS
+  YawIntegrator yaw_;
+  RateBlock block_;  // shared by the calibration and the zero-velocity update (never both at once)
+  ZeroRateUpdate zupt_;
+  Mpu6050Config cfg_;
+  RestCalibration cal_;
+  Mpu6050Counters counters_;
+  uint8_t power_[3] = {0, 0, 0};    // USER_CTRL 0, PWR_MGMT_1 clock, PWR_MGMT_2 0 as written
+  uint8_t rate_[4] = {0, 0, 0, 0};  // SMPLRT_DIV, CONFIG, GYRO_CONFIG, ACCEL_CONFIG 0 as written
+  uint8_t whoAmI_ = 0;
+  int16_t axisA_ = 0, axisB_ = 0;  // raw mode: X and Y counts; DMP mode: pitch and roll, 0.01 deg
+  DmpFn dmp_ = nullptr;
+  // DMP mode only
+  const uint8_t* image_ = nullptr;
+  uint16_t imageLength_ = 0;
+  uint16_t uploadPos_ = 0;
+  DmpFirmware firmware_ = DmpFirmware::MotionApps20;
+  float prevYawDeg_ = 0.0f;
+  float dmpGapS_ = 0.0f;
 };
 
 }  // namespace encoderless

@@ -32,15 +32,13 @@ struct RateBlock {
     sumSq = s < sumSq ? 0xFFFFFFFFu : s;
     ++n;
   }
-  /// Mean rate (deg/s) and population variance ((deg/s)^2, never negative) of the block, with
-  /// dpsPerCount deg/s per count; n must be > 0. The only float work of a block.
+  /// Mean rate (deg/s) and population variance ((deg/s)^2; may come out a rounding error below 0)
+  /// of the block, with dpsPerCount deg/s per count; n must be > 0. The only float work of a block.
   void stats(float dpsPerCount, float& meanDps, float& varDps) const {
-    const float inv = 1.0f / float(n);
-    const float m = float(sum) * inv;
-    float v = float(sumSq) * inv - m * m;
-    if (v < 0.0f) v = 0.0f;
-    meanDps = (m + float(ref)) * dpsPerCount;
-    varDps = v * dpsPerCount * dpsPerCount;
+    const float kn = dpsPerCount / float(n);
+    const float m = float(sum) * kn;  // deg/s above the reference
+    meanDps = m + float(ref) * dpsPerCount;
+    varDps = float(sumSq) * kn * dpsPerCount - m * m;
   }
 };
 

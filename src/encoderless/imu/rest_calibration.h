@@ -39,11 +39,12 @@ class RestCalibration {
   ENCODERLESS_ALWAYS_INLINE RestCalibrationConfig& config() { return cfg_; }
 
   /// Starts (or restarts) the procedure at host time nowUs. periodS: sensor time per sample (the
-  /// segment length in samples follows from it); settled: accept only a window whose mean is within
-  /// kRestSettledDps (DMP mode); minTimeoutS: lower bound of config().timeoutS for this run.
-  /// Blocks on nothing.
-  ENCODERLESS_ALWAYS_INLINE void start(uint32_t nowUs, float periodS, bool settled = false, float minTimeoutS = 0.0f) {
-    deadlineUs_ = nowUs + secondsToUs(cfg_.timeoutS > minTimeoutS ? cfg_.timeoutS : minTimeoutS);
+  /// segment length in samples follows from it); settled (DMP mode): accept only a window whose mean
+  /// is within kRestSettledDps, and wait at least 60 s before timing out. Blocks on nothing.
+  ENCODERLESS_ALWAYS_INLINE void start(uint32_t nowUs, float periodS, bool settled = false) {
+    float t = cfg_.timeoutS;
+    if (settled && t < 60.0f) t = 60.0f;
+    deadlineUs_ = nowUs + secondsToUs(t);
     const int32_t len = int32_t(cfg_.windowS * (1.0f / float(kSegments)) / periodS + 0.5f);
     segLen_ = len < 1 ? 1 : len > 30000 ? 30000 : uint16_t(len);
     settled_ = settled;
@@ -105,7 +106,8 @@ class RestCalibration {
     const float n = float(kSegments);
     const float segVar = (sumM2_ - sumM_ * sumM_ * (1.0f / n)) * (1.0f / (n - 1.0f));  // of the segment means
     const float a = sumV_ * (1.0f / n) / float(windowSamples()), b = segVar * (1.0f / n);
-    return 60.0f * sqrtf(a > b ? a : b);
+    const float w = a > b ? a : b;
+    return w > 0.0f ? 60.0f * sqrtf(w) : 0.0f;
   }
   /// Windows thrown away so far.
   uint16_t restarts() const { return restarts_; }
