@@ -8,7 +8,11 @@
 // Time: only the runtime's cost model advances it (arduino_sim.h lists the figures): micros() and
 // millis() cost 4 µs per call, digital I/O 4 µs, analogRead 112 µs, each I2C byte 25 µs at 400 kHz,
 // Serial output drains at the baud rate through a 64-byte buffer, an EEPROM byte write 3.4 ms,
-// delay() what it says. The sketch's own computation takes no simulated time.
+// delay() what it says. The sketch's own computation is charged by the compute model (on unless
+// EL_SIM_COMPUTE=0): figures measured on the AVR build, at the Arduino call that follows the work
+// (each Wire.requestFrom 104 µs of driver work, a control step 1052 µs before its first servo
+// write...; arduino_sim.h has them and where they come from). A servo acts on a written width
+// when that pulse has ended (EL_SIM_SERVO_PULSE=0: at once).
 // Host-only, C++17.
 #ifndef ARDUINO_SIM_ARDUINO_H
 #define ARDUINO_SIM_ARDUINO_H

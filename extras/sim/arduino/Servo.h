@@ -1,7 +1,9 @@
 // Native Servo with the Arduino Servo API over sim::Board::servoWrite/servoStop: attach() starts
 // 50 Hz pulses on the pin (1500 µs until written, as the Arduino library), writeMicroseconds()
 // clamps to [min, max], write() below MIN_PULSE_WIDTH is an angle 0..180 mapped onto [min, max],
-// detach() stops the pulses. Free in simulated time.
+// detach() stops the pulses. With the compute model (arduino_sim::Costs::compute) a write costs
+// the AVR's time for the call and for the computation before it; with Costs::servoPulse the width
+// reaches the servo model when its pulse has ended (its own width later).
 #ifndef ARDUINO_SIM_SERVO_H
 #define ARDUINO_SIM_SERVO_H
 

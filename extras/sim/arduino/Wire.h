@@ -8,7 +8,8 @@
 // the timeout flag, BusError 4. As on AVR, without setWireTimeout() there is no timeout: a stuck
 // bus then hangs the sketch, which the runtime reports and stops on (arduino_sim::SketchHalted).
 // Cost: 25 µs per byte at 400 kHz (9 bit times plus 2.5 µs of interrupt work), address byte
-// included; 100 kHz until setClock().
+// included; 100 kHz until setClock(). With the compute model, each requestFrom() also costs the
+// driver's work around a register read (arduino_sim::Costs::computeI2cReadUs).
 #ifndef ARDUINO_SIM_WIRE_H
 #define ARDUINO_SIM_WIRE_H
 

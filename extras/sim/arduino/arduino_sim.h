@@ -34,6 +34,49 @@ struct Costs {
   uint32_t i2cByteExtraNs = 2500;  ///< per I2C byte on top of 9 bit times (TWI interrupt work)
   uint32_t eepromWriteUs = 3400; ///< one EEPROM byte programmed
   bool serialTiming = true;      ///< Serial output drains at the baud rate (false: free)
+
+  // ---- the sketch's own computation (the compute model) ----
+  // The host runs the sketch's code in no simulated time; a 16 MHz AVR needs milliseconds for a
+  // control step, so there its commands leave later after the gyro data than here. The compute
+  // model charges that work, deterministically (never from a wall clock), at the Arduino call that
+  // follows it, in amounts measured on the AVR build: SelfCalibrate in the firmware harness
+  // (extras/firmware, Mega, simavr cycle counts), function timings from --profile-symbol on
+  // Mpu6050::update and Servo::writeMicroseconds. `extras/sim/arduino/measure-compute` measures
+  // them again (the AVR code gets faster; update the figures below with what it prints).
+  // Measured on the library of commit 164677e (Mega, SelfCalibrate, seed 1, medians).
+  /// On unless the environment has EL_SIM_COMPUTE=0 when the Costs are made (run() with
+  /// keepCosts = false, or the first use of the runtime): false = computation takes no time.
+  bool compute = computeModelDefault();
+  /// Per Wire.requestFrom(): the driver's work around a register read (an Mpu6050::update()
+  /// that finds no data: 3028 cycles, of which 1361 are I2C bus time -> 1667 cycles).
+  uint32_t computeI2cReadUs = 104;
+  /// Before the first Servo::writeMicroseconds() of a step (a servo write not right after
+  /// another one) while a control loop runs, i.e. the previous step's writes are at most
+  /// controlLoopGapUs old: the control law, mixing and servo map after the sensor reads (end of
+  /// the last Mpu6050::update() to the first servo write in steps C..E: median 1052 µs).
+  uint32_t computeControlStepUs = 1052;
+  /// The same for a command after a pause (no writes for more than controlLoopGapUs: an open-loop
+  /// pulse step, a stop): the dead-zone step B's pulse steps, median 524 µs.
+  uint32_t computeCommandUs = 524;
+  /// A closed loop writes every control period (SelfCalibration 5 ms, the planner 10 ms); the
+  /// open-loop sweeps change a pulse every 60 ms or more.
+  uint32_t controlLoopGapUs = 25000;
+  /// Before each further servo write of the same step: the other side's mixing and servo map
+  /// (start-to-start spacing of the two writes, 185 µs, minus one write call).
+  uint32_t computeServoSideUs = 142;
+  /// Each Servo::writeMicroseconds() call itself (the AVR Servo library: 680 cycles).
+  uint32_t computeServoCallUs = 43;
+
+  // ---- when a servo acts on a written width ----
+  /// On unless EL_SIM_SERVO_PULSE=0: a written width reaches the servo model (Board::servoWrite)
+  /// that many µs later, its own width: a servo measures a pulse and acts on it at its falling
+  /// edge, while the simulator's servo model latches a width at the start of its frame (the
+  /// firmware harness sends each pulse at its falling edge). Off: at once.
+  bool servoPulse = switchFromEnvironment("EL_SIM_SERVO_PULSE");
+
+  static bool computeModelDefault() { return switchFromEnvironment("EL_SIM_COMPUTE"); }
+  /// A model switch from the environment: unset or empty -> on; "0", "off", "false", "no" -> off.
+  static bool switchFromEnvironment(const char* name);
 };
 
 /// Thrown by spend() to end a run (time limit reached or stop requested). Not an error.

@@ -7,7 +7,9 @@
 
 #include <math.h>
 #include <stdint.h>
+#include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #include <atomic>
 #include <stdexcept>
@@ -22,6 +24,14 @@ TwoWire Wire;
 EEPROMClass EEPROM;
 
 namespace arduino_sim {
+
+bool Costs::switchFromEnvironment(const char* name) {
+  const char* v = getenv(name);
+  if (!v || !*v) return true;
+  return !(strcmp(v, "0") == 0 || strcasecmp(v, "off") == 0 || strcasecmp(v, "false") == 0 ||
+           strcasecmp(v, "no") == 0);
+}
+
 namespace {
 
 struct State {
@@ -43,6 +53,19 @@ struct State {
   uint8_t analogRef = DEFAULT;
   // random: the Park-Miller "minimal standard" generator (what avr-libc's random() is)
   uint32_t rng = 1;
+  // servo widths on their way to the board (Costs::servoPulse), in delivery order
+  struct PendingServo {
+    uint64_t atUs;
+    uint8_t pin;
+    uint16_t us;
+  };
+  static const uint8_t kPending = 16;
+  PendingServo pending[kPending] = {};
+  uint8_t pendingHead = 0, pendingCount = 0;
+  // the compute model's servo steps
+  uint64_t servoProgress = ~uint64_t(0);  // progressCount() after the last servo write
+  uint64_t servoStepUs = 0;               // when the last step's first write came
+  bool servoStepSeen = false;
 };
 
 // Namespace scope, not a function-local static: st() is on every simulated-time path and a
@@ -72,6 +95,19 @@ void spendNs(uint64_t ns) {
   spend(us);
 }
 
+// Hands the board every pending servo width due at or before upToUs, at its own time.
+void deliverServos(uint64_t upToUs) {
+  State& s = st();
+  while (s.pendingCount) {
+    const State::PendingServo& p = s.pending[s.pendingHead];
+    if (p.atUs > upToUs) break;
+    if (p.atUs > s.board->nowUs()) s.board->advanceTo(p.atUs);
+    s.board->servoWrite(p.pin, p.us);
+    s.pendingHead = uint8_t((s.pendingHead + 1) % State::kPending);
+    --s.pendingCount;
+  }
+}
+
 uint32_t nextRandom() {
   State& s = st();
   s.rng = uint32_t((uint64_t(s.rng) * 16807u) % 2147483647u);
@@ -93,6 +129,9 @@ void begin(sim::Board& board) {
   }
   s.analogRef = DEFAULT;
   s.rng = 1;
+  s.pendingHead = s.pendingCount = 0;
+  s.servoProgress = ~uint64_t(0);
+  s.servoStepSeen = false;
   Serial.resetForRun();
   Wire.resetForRun();
 }
@@ -121,13 +160,48 @@ void spend(uint64_t us) {
   sim::Board& b = board();
   uint64_t target = b.nowUs() + us;
   if (s.running && s.deadlineUs && target >= s.deadlineUs) {
+    deliverServos(s.deadlineUs);
     if (s.deadlineUs > b.nowUs()) b.advanceTo(s.deadlineUs);
     s.stop = true;
     s.stopReason = "time limit";
     throw StopSketch{s.stopReason};
   }
-  if (us) b.advanceTo(target);
+  deliverServos(target);
+  if (target > b.nowUs()) b.advanceTo(target);
   checkStop();
+}
+
+// A width for the board now, or (Costs::servoPulse) when its pulse has ended.
+static void sendServo(uint8_t pin, uint16_t us) {
+  State& s = st();
+  if (!s.costs.servoPulse) {
+    s.board->servoWrite(pin, us);
+    return;
+  }
+  if (s.pendingCount == State::kPending) {  // a sketch writing faster than pulses end: oldest now
+    const State::PendingServo& p = s.pending[s.pendingHead];
+    s.board->servoWrite(p.pin, p.us);
+    s.pendingHead = uint8_t((s.pendingHead + 1) % State::kPending);
+    --s.pendingCount;
+  }
+  uint64_t at = s.board->nowUs() + us;
+  if (s.pendingCount) {  // never before an earlier write (a shorter pulse after a longer one)
+    const uint64_t last = s.pending[(s.pendingHead + s.pendingCount - 1) % State::kPending].atUs;
+    if (at < last) at = last;
+  }
+  s.pending[(s.pendingHead + s.pendingCount) % State::kPending] = {at, pin, us};
+  ++s.pendingCount;
+}
+
+// A stopped servo gets no width still on its way.
+static void dropServo(uint8_t pin) {
+  State& s = st();
+  uint8_t kept = 0;
+  for (uint8_t i = 0; i < s.pendingCount; ++i) {
+    const State::PendingServo p = s.pending[(s.pendingHead + i) % State::kPending];
+    if (p.pin != pin) s.pending[(s.pendingHead + kept++) % State::kPending] = p;
+  }
+  s.pendingCount = kept;
 }
 
 void spendUntil(uint64_t simUs) {
@@ -666,6 +740,7 @@ uint8_t TwoWire::requestFrom(uint8_t address, uint8_t quantity, uint32_t iaddres
   pending_ = false;
   rxPos_ = 0;
   rxLen_ = 0;
+  if (st().costs.compute) spend(st().costs.computeI2cReadUs);
   if (s == Status::Ok) {
     spendBytes(size_t(quantity) + 1);
     rxLen_ = quantity;
@@ -699,7 +774,8 @@ uint8_t Servo::attach(int pin, int minUs, int maxUs) {
   if (pulseUs_ > maxUs_) pulseUs_ = maxUs_;
   if (arduino_sim::attached()) {
     if (pin_ < NUM_DIGITAL_PINS) st().mode[pin_] = OUTPUT;
-    board().servoWrite(pin_, pulseUs_);
+    (void)board();
+    arduino_sim::sendServo(pin_, pulseUs_);
   }
   return channel_;
 }
@@ -707,7 +783,10 @@ uint8_t Servo::attach(int pin, int minUs, int maxUs) {
 void Servo::detach() {
   if (!attached_) return;
   attached_ = false;
-  if (arduino_sim::attached()) board().servoStop(pin_);
+  if (arduino_sim::attached()) {
+    arduino_sim::dropServo(pin_);
+    board().servoStop(pin_);
+  }
 }
 
 void Servo::write(int value) {
@@ -719,12 +798,33 @@ void Servo::write(int value) {
   writeMicroseconds(value);
 }
 
+// The compute model's servo charges (Costs): the first write of a step (one not right after
+// another servo write: some other Arduino call came between, progressCount() moved) brings the
+// step's computation, a control step's when the previous step wrote at most controlLoopGapUs
+// ago, a lone command's otherwise; each further write of the step the other side's.
 void Servo::writeMicroseconds(int us) {
   if (channel_ == INVALID_SERVO) return;
   if (us < minUs_) us = minUs_;
   if (us > maxUs_) us = maxUs_;
+  const bool charge = arduino_sim::attached() && st().costs.compute;
+  if (charge) {
+    arduino_sim::State& s = st();
+    if (arduino_sim::progressCount() == s.servoProgress) {
+      spend(s.costs.computeServoSideUs);
+    } else {
+      const uint64_t now = arduino_sim::nowUs();
+      const bool loop = s.servoStepSeen && now - s.servoStepUs <= s.costs.controlLoopGapUs;
+      spend(loop ? s.costs.computeControlStepUs : s.costs.computeCommandUs);
+      s.servoStepUs = now;
+      s.servoStepSeen = true;
+    }
+  }
   pulseUs_ = uint16_t(us);
-  if (attached_ && arduino_sim::attached()) board().servoWrite(pin_, pulseUs_);
+  if (attached_ && arduino_sim::attached()) arduino_sim::sendServo(pin_, pulseUs_);
+  if (charge) {
+    spend(st().costs.computeServoCallUs);
+    st().servoProgress = arduino_sim::progressCount();
+  }
 }
 
 int Servo::read() {

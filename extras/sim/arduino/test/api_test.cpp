@@ -32,6 +32,17 @@ struct Regs : encoderless::fakes::I2cDeviceModel {
   uint8_t readByte() override { return ptr == 0x74 ? counter++ : r[ptr++]; }
 };
 
+// The Arduino calls' own costs, without the compute and servo-pulse models (their own tests are
+// in compute_model_test.cpp); restores them at the end of the test.
+struct ModelsOff {
+  arduino_sim::Costs saved = arduino_sim::costs();
+  ModelsOff() {
+    arduino_sim::costs().compute = false;
+    arduino_sim::costs().servoPulse = false;
+  }
+  ~ModelsOff() { arduino_sim::costs() = saved; }
+};
+
 std::string printed(BareBoard& b) {
   std::string s = b.serialOutput();
   b.clearSerialOutput();
@@ -295,6 +306,7 @@ TEST_CASE("EEPROM: read, write (3.4 ms each), update, [], get/put over the board
 }
 
 TEST_CASE("Servo: 1500 us at attach, clamping, angles, detach stops the pulses") {
+  ModelsOff off;
   BareBoard b;
   arduino_sim::begin(b);
   Servo s;
@@ -330,6 +342,7 @@ TEST_CASE("Servo: 1500 us at attach, clamping, angles, detach stops the pulses")
 }
 
 TEST_CASE("Wire: a repeated-start register read is one FakeI2cBus read; writes; codes") {
+  ModelsOff off;
   BareBoard b;
   Regs dev;
   b.i2c().attach(0x68, &dev);
@@ -378,6 +391,7 @@ TEST_CASE("Wire: a repeated-start register read is one FakeI2cBus read; writes; 
 }
 
 TEST_CASE("Wire: 32-byte buffers, 5-argument requestFrom, 100 kHz costs more") {
+  ModelsOff off;
   BareBoard b;
   Regs dev;
   for (int i = 0; i < 40; ++i) dev.r[i] = uint8_t(i + 1);

@@ -46,6 +46,17 @@ size_t count(const std::string& s, const std::string& what) {
 }
 }  // namespace
 
+// These tests pin the sketches' timing from the Arduino calls' own costs: without the compute and
+// servo-pulse models (compute_model_test.cpp tests those).
+struct ModelsOff {
+  arduino_sim::Costs saved = arduino_sim::costs();
+  ModelsOff() {
+    arduino_sim::costs().compute = false;
+    arduino_sim::costs().servoPulse = false;
+  }
+  ~ModelsOff() { arduino_sim::costs() = saved; }
+};
+
 TEST_CASE("HelloEncoderless prints the library version once a second") {
   BareBoard b;
   arduino_sim::RunOptions o;
@@ -59,6 +70,7 @@ TEST_CASE("HelloEncoderless prints the library version once a second") {
 }
 
 TEST_CASE("a Wire/Servo/EEPROM sketch: register read, boot counter kept across runs, timed servo frames") {
+  ModelsOff off;
   BareBoard b;
   Mpu mpu;
   b.i2c().attach(0x68, &mpu);
@@ -96,6 +108,7 @@ TEST_CASE("a Wire/Servo/EEPROM sketch: register read, boot counter kept across r
 }
 
 TEST_CASE("the library's adapters on the native runtime: WireBus, ServoPin, AnalogPin, EepromStorage") {
+  ModelsOff off;
   BareBoard b;
   Mpu mpu;
   b.i2c().attach(0x68, &mpu);

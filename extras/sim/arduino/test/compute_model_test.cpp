@@ -1,0 +1,208 @@
+// The native runtime's compute model (the sketch's own computation charged in AVR-measured
+// amounts at the Arduino call that follows it) and servo-pulse model (a width acts when its pulse
+// has ended), on a BareBoard: each charge where arduino_sim.h says, the switches, determinism.
+#define DOCTEST_STRINGIFY(...) ::doctest::toString(__VA_ARGS__)
+#include <doctest/doctest.h>
+
+#include <stdlib.h>
+
+#include <vector>
+
+#include "arduino_sim.h"
+#include "bare_board.h"
+#include "fakes/fake_i2c_bus.h"
+// The Arduino headers last: their AVR-style macros (min, max, abs...) stay defined from here on.
+#include <Arduino.h>
+#include <Servo.h>
+#include <Wire.h>
+
+using arduino_sim::BareBoard;
+
+namespace {
+
+struct Regs : encoderless::fakes::I2cDeviceModel {
+  uint8_t r[256] = {};
+  uint8_t ptr = 0;
+  void selectRegister(uint8_t reg) override { ptr = reg; }
+  void writeByte(uint8_t v) override { r[ptr++] = v; }
+  uint8_t readByte() override { return r[ptr++]; }
+};
+
+// Sets the two model switches for one test and restores the costs afterwards.
+struct Models {
+  arduino_sim::Costs saved = arduino_sim::costs();
+  Models(bool compute, bool pulse) {
+    arduino_sim::costs() = arduino_sim::Costs();
+    arduino_sim::costs().compute = compute;
+    arduino_sim::costs().servoPulse = pulse;
+  }
+  ~Models() { arduino_sim::costs() = saved; }
+};
+
+void registerRead() {
+  Wire.beginTransmission(0x68);
+  Wire.write(0x72);
+  Wire.endTransmission(false);
+  Wire.requestFrom(0x68, 2);
+}
+
+}  // namespace
+
+TEST_CASE("EL_SIM_COMPUTE and EL_SIM_SERVO_PULSE switch the models; on when unset") {
+  unsetenv("EL_SIM_COMPUTE");
+  unsetenv("EL_SIM_SERVO_PULSE");
+  CHECK(arduino_sim::Costs().compute);
+  CHECK(arduino_sim::Costs().servoPulse);
+  for (const char* off : {"0", "off", "OFF", "false", "no"}) {
+    setenv("EL_SIM_COMPUTE", off, 1);
+    CHECK_FALSE(arduino_sim::Costs().compute);
+    CHECK(arduino_sim::Costs().servoPulse);
+  }
+  setenv("EL_SIM_COMPUTE", "1", 1);
+  setenv("EL_SIM_SERVO_PULSE", "0", 1);
+  CHECK(arduino_sim::Costs().compute);
+  CHECK_FALSE(arduino_sim::Costs().servoPulse);
+  unsetenv("EL_SIM_COMPUTE");
+  unsetenv("EL_SIM_SERVO_PULSE");
+}
+
+TEST_CASE("compute model: each requestFrom costs the driver's work on top of the bus time") {
+  for (bool compute : {false, true}) {
+    Models m(compute, false);
+    BareBoard b;
+    Regs dev;
+    b.i2c().attach(0x68, &dev);
+    arduino_sim::begin(b);
+    Wire.begin();
+    Wire.setClock(400000);
+    registerRead();
+    // (2 + 3 bytes) x 25 µs of bus, and with the model the driver's 104 µs.
+    CHECK(b.nowUs() == 125u + (compute ? arduino_sim::costs().computeI2cReadUs : 0u));
+    arduino_sim::end();
+  }
+}
+
+TEST_CASE("compute model: a control step's writes come after its computation, a lone command's after less") {
+  Models m(true, false);
+  const arduino_sim::Costs& c = arduino_sim::costs();
+  BareBoard b;
+  arduino_sim::begin(b);
+  Servo left, right;
+  left.attach(7);  // attach starts the pulses at once: no computation charged
+  right.attach(6);
+  CHECK(b.nowUs() == 0u);
+  (void)micros();  // the sensor reads of a step
+  const uint64_t t0 = b.nowUs();
+  left.writeMicroseconds(1600);  // first write after a pause: a command
+  right.writeMicroseconds(1400);  // right after it: the other side
+  const std::vector<BareBoard::ServoEvent>& log = b.servoLog();
+  REQUIRE(log.size() == 4u);
+  CHECK(log[2].timeUs == t0 + c.computeCommandUs);
+  CHECK(log[3].timeUs == log[2].timeUs + c.computeServoCallUs + c.computeServoSideUs);
+  CHECK(b.nowUs() == log[3].timeUs + c.computeServoCallUs);
+  // The next step 5 ms later: a control loop runs, its step's computation is charged.
+  delay(5);
+  const uint64_t t1 = b.nowUs();
+  left.writeMicroseconds(1610);
+  right.writeMicroseconds(1390);
+  REQUIRE(log.size() == 6u);
+  CHECK(log[4].timeUs == t1 + c.computeControlStepUs);
+  CHECK(log[5].timeUs == log[4].timeUs + c.computeServoCallUs + c.computeServoSideUs);
+  // After a pause longer than controlLoopGapUs a write is a command again.
+  delay(100);
+  const uint64_t t2 = b.nowUs();
+  left.writeMicroseconds(1500);
+  REQUIRE(log.size() == 7u);
+  CHECK(log[6].timeUs == t2 + c.computeCommandUs);
+  CHECK(c.computeCommandUs < c.computeControlStepUs);
+  arduino_sim::end();
+}
+
+TEST_CASE("compute model off: servo writes and register reads are free as before") {
+  Models m(false, false);
+  BareBoard b;
+  arduino_sim::begin(b);
+  Servo s;
+  s.attach(7);
+  s.writeMicroseconds(1600);
+  s.writeMicroseconds(1700);
+  CHECK(b.nowUs() == 0u);
+  CHECK(b.lastPulseUs(7) == 1700);
+  arduino_sim::end();
+}
+
+TEST_CASE("servo pulse: a written width reaches the servo when its pulse has ended; detach drops it") {
+  Models m(false, true);
+  BareBoard b;
+  arduino_sim::begin(b);
+  Servo s;
+  s.attach(7);  // 1500 µs from attach
+  CHECK(b.servoLog().empty());
+  delay(1);
+  CHECK(b.servoLog().empty());  // 1000 < 1500 µs
+  delayMicroseconds(600);
+  REQUIRE(b.servoLog().size() == 1u);
+  CHECK(b.servoLog()[0].timeUs == 1500u);
+  CHECK(b.nowUs() == 1600u);
+  s.writeMicroseconds(2000);
+  s.writeMicroseconds(1000);  // shorter, written later: still not before the first
+  delay(3);
+  REQUIRE(b.servoLog().size() == 3u);
+  CHECK(b.servoLog()[1].timeUs == 3600u);
+  CHECK(b.servoLog()[1].pulseUs == 2000);
+  CHECK(b.servoLog()[2].timeUs == 3600u);
+  CHECK(b.lastPulseUs(7) == 1000);
+  s.writeMicroseconds(1800);
+  s.detach();  // the 1800 µs on its way never arrives
+  delay(5);
+  CHECK(b.lastPulseUs(7) == 0);
+  CHECK(b.servoLog().back().pulseUs == 0);
+  arduino_sim::end();
+}
+
+namespace {
+Servo* gLeft = nullptr;
+Servo* gRight = nullptr;
+uint8_t gStep = 0;
+void stepSetup() {
+  Wire.begin();
+  Wire.setClock(400000);
+  gLeft->attach(7);
+  gRight->attach(6);
+}
+void stepLoop() {  // a toy control loop: read, compute, write both, every 5 ms
+  registerRead();
+  ++gStep;
+  gLeft->writeMicroseconds(1500 + (gStep % 7) * 10);
+  gRight->writeMicroseconds(1500 - (gStep % 5) * 10);
+  delay(5);
+}
+std::vector<BareBoard::ServoEvent> runToyLoop() {
+  BareBoard b;
+  Regs dev;
+  b.i2c().attach(0x68, &dev);
+  Servo left, right;  // fresh ones: a Servo keeps its last width from run to run, as on a board
+  gLeft = &left;
+  gRight = &right;
+  gStep = 0;
+  arduino_sim::RunOptions o;
+  o.seconds = 0.5;
+  arduino_sim::run(b, stepSetup, stepLoop, o);
+  return b.servoLog();
+}
+}  // namespace
+
+TEST_CASE("both models: the same sketch gives the same servo timeline every run") {
+  Models m(true, true);
+  const std::vector<BareBoard::ServoEvent> a = runToyLoop(), b = runToyLoop();
+  REQUIRE(a.size() > 150u);
+  REQUIRE(a.size() == b.size());
+  bool same = true;
+  for (size_t i = 0; i < a.size(); ++i)
+    same = same && a[i].timeUs == b[i].timeUs && a[i].pin == b[i].pin && a[i].pulseUs == b[i].pulseUs;
+  CHECK(same);
+  // Each step takes its computation: the loop period is longer than with the models off.
+  Models off(false, false);
+  const std::vector<BareBoard::ServoEvent> c = runToyLoop();
+  CHECK(c.size() > a.size());
+}
