@@ -6,7 +6,7 @@
 //
 // Size: the state is what the next step needs (no copies of the P term or of a held output: the
 // bumpless hand-over parks the output in the integrator), "no limit" is stored as +inf so every
-// limit test is one comparison, and the derivative filter's time constant is a 0.1 ms count.
+// limit test is one comparison, and the derivative filter's time constant is a 1 ms count.
 #ifndef ENCODERLESS_CONTROL_PID_H
 #define ENCODERLESS_CONTROL_PID_H
 
@@ -49,10 +49,12 @@ class Pid {
   float outputLimit() const { return isFiniteF(outLimit_) ? outLimit_ : 0.0f; }
   /// |integral term| <= limit (output units). <= 0 or non-finite: only the output limit bounds it.
   void setIntegralLimit(float limit) { iLimit_ = positiveOrInf(limit); }
-  /// Time constant (s, resolution 0.1 ms, at most 6.5 s) of the derivative's low-pass; 0 turns it off.
+  /// Time constant (s, resolution 1 ms, at most 0.255 s) of the derivative's low-pass; 0 turns it off.
   void setDerivativeFilter(float timeConstantS) {
-    const float t = timeConstantS * 1e4f + 0.5f;
-    dTau_ = t >= 1.0f ? (t < 65535.0f ? uint16_t(t) : uint16_t(65535u)) : uint16_t(0);  // NaN: off
+    const float t = timeConstantS * 1e3f + 0.5f;
+    dTauMs_ = t >= 1.0f ? (t < 255.0f ? uint8_t(t) : uint8_t(255u)) : uint8_t(0);  // NaN: off
+    // Through a pointer set only here: a sketch that never filters carries no filter code.
+    lowPass_ = dTauMs_ != 0 ? &Pid::lowPassD : nullptr;
   }
 
   /// Forget everything: integrator 0, no derivative history (the next update has no D term).
@@ -116,6 +118,11 @@ class Pid {
     return isFiniteF(out) ? out : 0.0f;
   }
 
+  // First-order low-pass of the raw derivative term d over dtS.
+  static float lowPassD(const Pid& p, float d, float dtS) {
+    return p.dTerm_ + (d - p.dTerm_) * (dtS / (float(p.dTauMs_) * 1e-3f + dtS));
+  }
+
   ENCODERLESS_ALWAYS_INLINE float reject() {
     flags_ = uint8_t(flags_ & ~kValid);
     return 0.0f;
@@ -142,7 +149,7 @@ class Pid {
       float d = 0.0f;
       if ((f & kHaveLast) && magnitudeBits(gains_.kd) != 0) {
         d = -gains_.kd * dMeas / dtS;
-        if (dTau_ != 0) d = dTerm_ + (d - dTerm_) * (dtS / (float(dTau_) * 1e-4f + dtS));
+        if (lowPass_ != nullptr) d = lowPass_(*this, d, dtS);
       }
       dTerm_ = d;
       pd += d;
@@ -177,7 +184,8 @@ class Pid {
   float dTerm_ = 0.0f;
   float error_ = 0.0f;
   float last_ = 0.0f;
-  uint16_t dTau_ = 0;  // derivative low-pass time constant, 0.1 ms
+  float (*lowPass_)(const Pid&, float, float) = nullptr;  // derivative low-pass, or none
+  uint8_t dTauMs_ = 0;  // its time constant, ms
   uint8_t flags_ = kValid;
 };
 
