@@ -197,7 +197,17 @@ class Mpu6050 {
   void setScaleCorrection(float k) { yaw_.setScale(k); }
   float scaleCorrection() const { return yaw_.scale(); }
 
-  const Mpu6050Counters& counters() const { return counters_; }
+  /// Event counters since begin() (lostSamples is estimated from lostMs and the sample period).
+  Mpu6050Counters counters() const {
+    Mpu6050Counters c;
+    c.samples = counts_.samples;
+    c.lostMs = counts_.lostMs;
+    c.lostSamples = counts_.lostMs * 8u / periodTicks_;  // 1 ms = 8 ticks of 125 us
+    c.fifoResets = counts_.fifoResets;
+    c.busErrors = counts_.busErrors;
+    c.reinits = counts_.reinits;
+    return c;
+  }
   /// Last failure seen (bus status, FifoOverflow, DeviceReset...), Ok if none yet.
   Status lastError() const { return lastError_; }
   /// WHO_AM_I read by begin().
@@ -236,7 +246,7 @@ class Mpu6050 {
       consecutiveFailures_ = 0;
       return s;
     }
-    ++counters_.busErrors;
+    ++counts_.busErrors;
     lastError_ = s;
     if (consecutiveFailures_ < 255) ++consecutiveFailures_;
     const uint8_t shift = consecutiveFailures_ > 8 ? 7 : uint8_t(consecutiveFailures_ - 1);
@@ -260,7 +270,7 @@ class Mpu6050 {
   ENCODERLESS_ALWAYS_INLINE Status startCommon(uint32_t nowUs) {
     now_ = nowUs;
     state_ = State::Off;
-    memset(static_cast<void*>(&counters_), 0, sizeof(counters_));  // one call, not a store per field
+    memset(&counts_, 0, sizeof(counts_));  // one call, not a store per field
     backoff_ = needReinit_ = fifoSuspect_ = false;
     fresh_ = true;
     consecutiveFailures_ = 0;
@@ -269,7 +279,7 @@ class Mpu6050 {
     uint8_t id = 0;
     const Status s = bus_.read(addr_, mpu6050::kWhoAmI, &id, 1);
     if (s != Status::Ok) {
-      ++counters_.busErrors;
+      ++counts_.busErrors;
       return lastError_ = s == Status::BusNack ? Status::NoDevice : s;
     }
     whoAmI_ = id;
@@ -375,7 +385,7 @@ class Mpu6050 {
       }
       return s;
     }
-    ++counters_.reinits;
+    ++counts_.reinits;
     return lastError_ = Status::DeviceReset;
   }
 
@@ -501,12 +511,11 @@ class Mpu6050 {
       yaw_.fillGap(gapS);
     else
       dmpGapS_ += gapS;
-    counters_.lostSamples += gapUs / periodUs();
-    counters_.lostMs += (gapUs + 500u) / 1000u;
+    counts_.lostMs += (gapUs + 500u) / 1000u;
   }
 
   Status resetFifo() {
-    ++counters_.fifoResets;
+    ++counts_.fifoResets;
     lastError_ = Status::FifoOverflow;
     const Status s = resetFifoCommand();
     fifoSuspect_ = s != Status::Ok;  // if so, try again next time
@@ -589,7 +598,7 @@ class Mpu6050 {
     }
     if (done > 0) {
       yaw_.addDelta(float(sum) * dpsPerCount_ * periodS_, float(done) * periodS_);
-      counters_.samples += done;
+      counts_.samples += done;
     }
     return s;
   }
@@ -665,7 +674,7 @@ class Mpu6050 {
     }
     float delta = wrapDeg180(yaw - prevYawDeg_);
     prevYawDeg_ = yaw;
-    ++counters_.samples;
+    ++counts_.samples;
     if (dmpGapS_ > 0.0f) {
       // Packets were lost: the rotation since the last one may exceed half a turn; the last rate
       // over the lost time picks the turn count.
@@ -715,7 +724,10 @@ class Mpu6050 {
   ZeroRateUpdate zupt_;
   Mpu6050Config cfg_;
   RestCalibration cal_;
-  Mpu6050Counters counters_;
+  struct Counts {  // Mpu6050Counters without what counters() derives
+    uint32_t samples, lostMs;
+    uint16_t fifoResets, busErrors, reinits;
+  } counts_ = {0, 0, 0, 0, 0};
   uint8_t power_[3] = {0, 0, 0};    // USER_CTRL 0, PWR_MGMT_1 clock, PWR_MGMT_2 0 as written
   uint8_t rate_[4] = {0, 0, 0, 0};  // SMPLRT_DIV, CONFIG, GYRO_CONFIG, ACCEL_CONFIG 0 as written
   uint8_t whoAmI_ = 0;
