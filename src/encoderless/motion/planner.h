@@ -276,7 +276,8 @@ class MotionPlanner {
     // A turn aims at its end from the start; a path's target moves along it from targetDeg.
     st_.currentTarget = st_.targetDeg + (k == SegmentKind::Turn ? s.headingDeltaDeg : 0.0f);
     const float total = absOf(s.distanceCm);
-    st_.headingRate = k == SegmentKind::Drive ? s.yawRateDps : (isPath(k) && total > 0.0f ? s.headingDeltaDeg / total : 0.0f);
+    // (A path of length 0 ends at its first update, before its rate is used.)
+    st_.headingRate = k == SegmentKind::Drive ? s.yawRateDps : (isPath(k) ? s.headingDeltaDeg / total : 0.0f);
     const float m = motors_.maxYawRateDps();
     const float limit = cfg_.turnRateLimitDps > 0.0f && cfg_.turnRateLimitDps < m ? cfg_.turnRateLimitDps : m;
     pid_.reset();

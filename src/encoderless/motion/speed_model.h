@@ -76,8 +76,11 @@ class SpeedModel {
     const float ax = absOf(x);
     const uint8_t last = uint8_t(count_[d] - 1);
     uint8_t i = 0;
-    while (i < last && ax > xs[i]) ++i;
-    const float x0 = i ? xs[i - 1] : 0.0f, y0 = i ? ys[i - 1] : 0.0f;
+    float x0 = 0.0f, y0 = 0.0f;
+    for (; i < last && ax > xs[i]; ++i) {
+      x0 = xs[i];
+      y0 = ys[i];
+    }
     const float dx = xs[i] - x0;
     const float y = dx > 0.0f ? y0 + (ys[i] - y0) * (ax - x0) / dx : ys[i];
     return d ? -y : y;
