@@ -11,6 +11,7 @@
 
 #include <math.h>
 #include <stdint.h>
+#include <string.h>
 
 #include "numeric.h"
 
@@ -18,11 +19,9 @@ namespace encoderless {
 
 class LineFit {
  public:
+  LineFit() { reset(); }
   /// Forget every point.
-  void reset() {
-    n_ = 0;
-    x0_ = y0_ = mx_ = my_ = cxx_ = slope_ = sse_ = 0.0f;
-  }
+  void reset() { memset(static_cast<void*>(this), 0, sizeof *this); }  // all zero: one call, not a store per byte
 
   /// Add one point (any units; x need not be sorted). Up to 65535 points.
   void add(float x, float y) {
@@ -65,12 +64,13 @@ class LineFit {
   float residualRms() const { return n_ >= 3 ? sqrtf(sse_ / float(n_)) : 0.0f; }
 
  private:
-  uint16_t n_ = 0;
-  float x0_ = 0.0f, y0_ = 0.0f;  // first point (shift)
-  float mx_ = 0.0f, my_ = 0.0f;  // means of the shifted values
-  float cxx_ = 0.0f;             // centred co-moment of x (> 0 once two x differ)
-  float slope_ = 0.0f;           // of the current fit (0 while all x are equal)
-  float sse_ = 0.0f;             // residual sum of squares of the current fit
+  // Plain scalars, all zero after reset() (trivially copyable: SelfCalibration keeps one in a union).
+  uint16_t n_;
+  float x0_, y0_;  // first point (shift)
+  float mx_, my_;  // means of the shifted values
+  float cxx_;      // centred co-moment of x (> 0 once two x differ)
+  float slope_;    // of the current fit (0 while all x are equal)
+  float sse_;      // residual sum of squares of the current fit
 };
 
 }  // namespace encoderless
