@@ -89,19 +89,19 @@ class MotionPlanner {
   // ---- commands: each queues and returns at once (QueueFull / InvalidArgument) ----
 
   /// Drive `cm` (negative = backward) at `cmPerS` (0: the cruise speed), holding the heading.
-  Status straight(float cm, float cmPerS = 0.0f) { return pushPath(SegmentKind::Straight, cm, cmPerS, 0.0f); }
+  Status straight(float cm, float cmPerS = 0.0f) { return push(SegmentKind::Straight, cm, cmPerS, 0.0f); }
   /// Turn in place by `deg` (CCW positive, any size: 270 turns 270 deg CCW, 360 a full turn)
   /// relative to the current heading target. Relies on the yaw given to update() being continuous.
   Status turn(float deg) { return push(SegmentKind::Turn, 0.0f, 0.0f, deg); }
   /// Drive `cm` while the heading turns by `deg`, the target interpolated along the distance.
-  Status arc(float cm, float deg, float cmPerS = 0.0f) { return pushPath(SegmentKind::Arc, cm, cmPerS, deg); }
+  Status arc(float cm, float deg, float cmPerS = 0.0f) { return push(SegmentKind::Arc, cm, cmPerS, deg); }
   /// A full circle of the given diameter, turning left (negative diameter: right), as one arc.
   Status circle(float diameterCm, float cmPerS = 0.0f) {
-    return arc(kPi * absOf(diameterCm), diameterCm < 0.0f ? -360.0f : 360.0f, cmPerS);
+    return arc(kPi * absOf(diameterCm), __builtin_copysignf(360.0f, diameterCm), cmPerS);
   }
   /// Four times (straight `sideCm`, turn 90 deg left; negative side: right turns). One command.
   Status square(float sideCm, float cmPerS = 0.0f) {
-    return pushPath(kSquare, absOf(sideCm), cmPerS, sideCm < 0.0f ? -90.0f : 90.0f, 8);
+    return push(kSquare, absOf(sideCm), cmPerS, __builtin_copysignf(90.0f, sideCm), 8);
   }
   /// Drive at `cmPerS` (signed) while the heading target turns at `dps`, for `durationS`
   /// seconds, or until stop() when durationS is 0.
@@ -225,12 +225,12 @@ class MotionPlanner {
   static bool isPath(SegmentKind k) { return k == SegmentKind::Straight || k == SegmentKind::Arc; }
   static bool backward(float cm) { return __builtin_signbitf(cm) != 0; }  // a bit test, no float compare
 
-  Status pushPath(SegmentKind k, float cm, float cmPerS, float deg, uint8_t n = 1) {
-    const float v = absOf(cmPerS);
-    return push(k, cm, v > 0.0f ? v : cfg_.cruiseSpeedCmS, deg, n);
-  }
-
+  // A path's (straight, arc, square) speed is a magnitude, 0 meaning the cruise speed.
   Status push(SegmentKind k, float a, float v, float deg, uint8_t n = 1) {
+    if (uint8_t(k) < uint8_t(SegmentKind::Drive) && k != SegmentKind::Turn) {
+      v = absOf(v);
+      if (!(v > 0.0f)) v = cfg_.cruiseSpeedCmS;
+    }
     if (!isFiniteF(a + v + deg)) return Status::InvalidArgument;  // a NaN or inf in any of them
     if (count_ >= kQueueSize) return Status::QueueFull;
     if (isDone()) st_.status = Status::Ok;
