@@ -20,6 +20,20 @@ namespace {
 
 typedef Robot<fakes::FakeI2cBus, SimServo, SimServo, SimAnalog> SimRobot;
 
+// Collects what printFailure() prints (the Print calls it makes).
+struct TextOut {
+  std::string text;
+  void print(const char* s) { text += s; }
+  void print(unsigned v) { text += std::to_string(v); }
+  void print(int v) { text += std::to_string(v); }
+  void print(char c) { text += c; }
+  void print(float v, int digits) {
+    char b[32];
+    snprintf(b, sizeof b, "%.*f", digits, double(v));
+    text += b;
+  }
+};
+
 struct Rig {
   sim::World world;
   SimServo left, right;
@@ -63,11 +77,15 @@ struct Rig {
            rec.gyroScale);
     durationS = cal.elapsedSeconds(now());
     failedMotor = cal.failedMotor();
+    TextOut t;
+    cal.printFailure(t);
+    failure = t.text;
     return s;
   }
   CalibStep step = CalibStep::Idle;
   double durationS = 0;
   uint8_t failedMotor = 0xFF;
+  std::string failure;  // printFailure()'s line
 };
 
 // The world's true yaw-rate contribution of one wheel at a pulse (steady state), rad/s.
@@ -172,6 +190,9 @@ TEST_CASE("pushed during the gyro step: Moved") {
   }
   CHECK(s == Status::Moved);
   CHECK(cal.failedStep() == CalibStep::Gyro);
+  TextOut t;
+  cal.printFailure(t);
+  CHECK(t.text == "robot moved during gyro calibration");
 }
 
 TEST_CASE("no wall: fails at once with NoWall and never moves") {
@@ -180,6 +201,7 @@ TEST_CASE("no wall: fails at once with NoWall and never moves") {
   CHECK(rig.step == CalibStep::WallCheck);
   CHECK(rig.durationS < 2.0);
   CHECK(rig.world.pathLengthCm() == 0.0);
+  CHECK(rig.failure == "no wall within 10-60 cm");
 }
 
 TEST_CASE("a dead left motor: NoMotion naming the left motor") {
@@ -188,4 +210,7 @@ TEST_CASE("a dead left motor: NoMotion naming the left motor") {
   CHECK(rig.calibrate(SelfCalibrationConfig(), 60) == Status::NoMotion);
   CHECK(rig.failedMotor == kLeftMotor);
   CHECK(rig.step == CalibStep::DeadZone);
+  INFO(rig.failure);
+  CHECK(rig.failure.find("left motor did not move up to ") == 0);
+  CHECK(rig.failure.find(" us") != std::string::npos);
 }

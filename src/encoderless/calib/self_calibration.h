@@ -172,7 +172,6 @@ class SelfCalibration {
     tuning_.status = Status::NotStarted;
     scaleSightings_ = 0;
     scaleMeasuredDeg_ = NAN;
-    scaleTurn_ = false;
     out.stepsDone = 0;
     robot_.imu.setScaleCorrection(out.gyroScale);  // the scale step measures relative to it
     robot_.ir.setModel(SharpIrModel(out.irKVoltCm, out.irCVolt));  // this sensor's fit, if stored
@@ -256,11 +255,8 @@ class SelfCalibration {
   void printFailure(Out& out) const {
     switch (status_) {
       case Status::NoWall:
-        out.print(ENCODERLESS_FSTR("no wall within "));
-        out.print(unsigned(Cfg::wallMinCm));
-        out.print(ENCODERLESS_FSTR("-"));
-        out.print(unsigned(Cfg::wallMaxCm));
-        out.print(ENCODERLESS_FSTR(" cm"));
+        static_assert(Cfg::wallMinCm == 10 && Cfg::wallMaxCm == 60, "the text below gives the wall range");
+        out.print(ENCODERLESS_FSTR("no wall within 10-60 cm"));
         return;
       case Status::Moved: out.print(ENCODERLESS_FSTR("robot moved during gyro calibration")); return;
       case Status::NoMotion:
@@ -550,16 +546,18 @@ class SelfCalibration {
 
   // The side's top is the pulse just measured (pulseUs_).
   void sideFitted() {
-    if (!fit_.valid() || fit_.slope() == 0.0f) {
+    const float k = fit_.slope();  // 0 when the fit is not valid
+    if (k == 0.0f) {
       failMotor(sideMotor(), pulseUs_);
       return;
     }
     // The least-squares line over the moving steps: where it meets zero is the dead-zone edge of
     // the map; stored as two points on the line so the record rebuilds exactly this line.
-    float zero = fit_.meanX() - fit_.meanY() / fit_.slope();
-    float edgeRate = fit_.predict(float(edgePulseUs_));
-    const float topRate = fit_.predict(float(pulseUs_));
-    if (edgeRate * topRate < 0.0f) {  // the line meets zero outside the band: start it at the edge
+    const float mx = fit_.meanX(), my = fit_.meanY();
+    float zero = mx - my / k;
+    float edgeRate = my + k * (float(edgePulseUs_) - mx);
+    const float topRate = my + k * (float(pulseUs_) - mx);
+    if (((detail::floatBits(edgeRate) ^ detail::floatBits(topRate)) >> 31) != 0) {  // the line meets zero outside the band: start it at the edge
       edgeRate = 0.0f;
       zero = float(edgePulseUs_);
     }
@@ -690,21 +688,14 @@ class SelfCalibration {
   void faceThen(CalibStep next, const PidGains& g) {
     pid_.setGains(g);
     pid_.setOutputLimit(0.6f * robot_.motors.maxYawRateDps());
-    turnTo(wallHeading_, next);
-  }
-
-  /// Turn to a heading (deg; the wall's normal, or the gyro-scale turn's start) and settle there,
-  /// then start `next`.
-  void turnTo(float headingDeg, CalibStep next) {
-    target_ = headingDeg;
-    afterFace_ = next;
     pid_.reset();
+    afterFace_ = next;
     enter(CalibStep::FaceWall);
     settleUs_ = 0;
   }
 
   void face() {
-    const float err = angleDiffDeg(target_, yaw());
+    const float err = angleDiffDeg(wallHeading_, yaw());
     settleUs_ = (absOf(err) < Cfg::faceToleranceDeg && absOf(robot_.imu.rateDps()) < 5.0f) ? settleUs_ + dtUs_ : 0;
     const bool late = stepUs() > Cfg::faceTimeoutUs;
     // Settled; or, at the time limit, close enough that what follows does not suffer from it.
@@ -713,7 +704,7 @@ class SelfCalibration {
       const CalibStep next = afterFace_;
       enter(next);
       if (next == CalibStep::Tune) startTune();
-      else if (next == CalibStep::GyroScale) scaleTurn_ ? startScaleTurn() : startScale();
+      else if (next == CalibStep::GyroScale) startScale();
       else if (next == CalibStep::LinearSpeed) startSpeed();
       else finishAll();
       return;
@@ -722,7 +713,7 @@ class SelfCalibration {
       fail(Status::Timeout);
       return;
     }
-    steer(target_, 0.0f, 0.0f);
+    steer(wallHeading_, 0.0f, 0.0f);
   }
 
   // ---------------------------------------------------------------- D: tuning
@@ -821,14 +812,9 @@ class SelfCalibration {
     }
     scale_ = ScaleState();
     scale_.levelCm = d + Cfg::scaleBandCm;
-    scaleTurn_ = true;  // first back to the start angle, then the measuring turn
-    turnTo(wallHeading_ - Cfg::scaleMarginDeg, CalibStep::GyroScale);
-  }
-
-  void startScaleTurn() {
-    scaleTurn_ = false;
-    startPhase(1);
-    target_ = yaw();
+    target_ = wallHeading_ - Cfg::scaleMarginDeg;
+    pid_.reset();
+    scale_.settleUs = 0;  // phase 0: back to the start angle; 1: the measuring turn
   }
 
   void scaleSighting() {
@@ -842,7 +828,7 @@ class SelfCalibration {
     }
     // The ranger's value changes only every ~38 ms (3.4 deg at 90 deg/s): a level's crossing is
     // interpolated between the two readings around it, at the angles where each first appeared.
-    if (s.lastSeen && d == s.lastD) return;
+    if (s.lastSeen && detail::floatBits(d) == detail::floatBits(s.lastD)) return;
     const bool wasSeen = s.lastSeen;
     const float d0 = s.lastD, y0 = s.lastY;
     s.lastSeen = true;
@@ -862,14 +848,14 @@ class SelfCalibration {
       } else if (s.belowMask & bit) {  // coming out of a dip tens of degrees wide (not a glint)
         s.belowMask &= uint8_t(~bit);
         if (yc - s.downDeg[k] > 15.0f) {
-          s.midSum += 0.5f * (s.downDeg[k] + yc);
+          s.midSum += s.downDeg[k] + yc;  // twice the middle
           ++s.midCount;
         }
       }
     }
     // The dip is over once the lowest level is left again: close this sighting.
     if (d > level - 2.0f && s.midCount > 0 && s.belowMask == 0) {
-      const float mid = s.midSum / float(s.midCount);
+      const float mid = s.midSum / float(2 * s.midCount);
       if (scaleSightings_ == 0) s.firstMid = mid;
       s.lastMid = mid;
       ++scaleSightings_;
@@ -880,12 +866,22 @@ class SelfCalibration {
 
   void scale() {
     const float start = wallHeading_ - Cfg::scaleMarginDeg;
-    target_ += Cfg::scaleTurnDps * dtS();
+    if (phase_ == 1) target_ += Cfg::scaleTurnDps * dtS();
     if (float(stepUs()) * 1e-6f > 4.0f + 2.0f * kScaleSpanDeg / Cfg::scaleTurnDps) {
       fail(Status::Timeout);
       return;
     }
-    steer(target_, Cfg::scaleTurnDps, 0.0f);
+    steer(target_, phase_ == 1 ? Cfg::scaleTurnDps : 0.0f, 0.0f);
+    if (phase_ == 0) {
+      // The turn starts from a robot held at the start angle by the same PID (its integral then
+      // carries into the turn: a fresh start measured the scale ~0.1 % worse in the virtual GNBot).
+      scale_.settleUs = absOf(angleDiffDeg(target_, yaw())) < 2.0f ? scale_.settleUs + dtUs_ : 0;
+      if (scale_.settleUs > 200000u) {
+        startPhase(1);
+        target_ = yaw();
+      }
+      return;
+    }
     if (scaleSightings_ < kScaleSightings && target_ - start < kScaleSpanDeg) return;
     robot_.motors.stop();
     if (scaleSightings_ == kScaleSightings) {
@@ -1072,6 +1068,7 @@ class SelfCalibration {
     float lastD = 0.0f, lastY = 0.0f;
     uint8_t belowMask = 0, midCount = 0;
     bool lastSeen = false;
+    uint32_t settleUs = 0;
   };
 
   // Only what the accessors show before begin() starts with a value; the rest is set where its
@@ -1093,7 +1090,7 @@ class SelfCalibration {
   uint16_t pulseUs_, edgePulseUs_, motorStartUs_;
   uint8_t failMotor_ = 0xFF, scaleSightings_ = 0;
   uint8_t phase_, side_, moving_, wallSeen_, run_, probe_;
-  bool edgeFound_, irFresh_, irPending_, positioning_, firstToward_, retuned_, scaleTurn_;
+  bool edgeFound_, irFresh_, irPending_, positioning_, firstToward_, retuned_;
   Pid pid_;
   TuningResult tuning_;  ///< valid once step D has run
   // The working objects of the steps, one step at a time: each is made (assigned a fresh object)
