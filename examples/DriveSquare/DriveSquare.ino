@@ -22,7 +22,7 @@ EepromStorage eeprom;
 CalibrationStore<EepromStorage> store(eeprom);
 
 void driveSquare() {
-  robot.motion.square(kSideCm, kSpeedCmS);  // queues 8 segments and returns at once
+  robot.motion.square(kSideCm, kSpeedCmS);  // queues the square (its 8 segments) and returns at once
   const Status s = robot.waitForMotion();    // bounded: every segment has a timeout
   Serial.print(F("square: "));
   Serial.print(toString(s));
