@@ -215,9 +215,10 @@ TEST_CASE("bytes and transfers per update, and the per-update bound") {
   const double transfersPer = double(r.bus.transfers() - t0) / double(r.updates - u0);
   MESSAGE("50 Hz loop, 200 Hz Z-gyro FIFO: " << bytesPer << " bytes read and " << transfersPer
                                              << " transfers per update()");
-  // 4 samples of 2 bytes + count (2) + INT_STATUS (1), plus a config check every second.
-  CHECK(bytesPer < 12.0);
-  CHECK(transfersPer < 3.2);
+  // 4 samples of 2 bytes + count (2), plus a config check (5 bytes) every second; INT_STATUS is
+  // read only when the count nears 512.
+  CHECK(bytesPer < 11.0);
+  CHECK(transfersPer < 2.2);
   // A long stall: each update reads at most maxFifoBytesPerUpdate (128) FIFO bytes.
   r.loopUs = 2000000;  // 2 s without an update: 800 bytes queue up
   r.rest(2.0);

@@ -139,3 +139,45 @@ TEST_CASE("a device that does not keep its configuration fails begin with Verify
   CHECK(imu.begin(0) == Status::VerifyFailed);
   CHECK(!imu.isReady());
 }
+
+TEST_CASE("INT_STATUS overflow bit: read once the count nears 512 (MPU6500-class FIFO), not before") {
+  FakeI2cBus bus;
+  FakeMpu dev;
+  bus.attach(0x68, &dev);
+  Mpu6050<FakeI2cBus> imu(bus);
+  REQUIRE(imu.begin(0) == Status::Ok);
+  CHECK(imu.update(60000) == Status::NoData);
+  dev.regs[0x3A] = 0x10;  // a 512-byte FIFO that overflowed holds 512 bytes
+  for (int i = 0; i < 256; ++i) dev.pushSample(0);
+  CHECK(imu.update(61000) == Status::FifoOverflow);
+  CHECK(imu.counters().fifoResets == 1);
+  CHECK(dev.fifo.empty());
+  // A short FIFO cannot hide an overflow (the chip keeps it full): no INT_STATUS read for it.
+  dev.regs[0x3A] = 0x10;
+  for (int i = 0; i < 4; ++i) dev.pushSample(131);
+  CHECK(imu.update(62000) == Status::Ok);
+  CHECK(imu.counters().fifoResets == 1);
+  CHECK(dev.regs[0x3A] == 0x10);
+  // A full 1024-byte FIFO is an overflow by its count; the bit is read (cleared) with it.
+  for (int i = 0; i < 512; ++i) dev.pushSample(0);
+  CHECK(imu.update(63000) == Status::FifoOverflow);
+  CHECK(dev.regs[0x3A] == 0);
+  // ...so a long but legal backlog later is not taken for an overflow.
+  for (int i = 0; i < 300; ++i) dev.pushSample(131);
+  CHECK(imu.update(64000) == Status::Ok);
+  CHECK(imu.counters().fifoResets == 2);
+}
+
+TEST_CASE("a stale INT_STATUS overflow bit from before begin() is cleared while settling") {
+  FakeI2cBus bus;
+  FakeMpu dev;
+  bus.attach(0x68, &dev);
+  Mpu6050<FakeI2cBus> imu(bus);
+  dev.regs[0x3A] = 0x10;
+  REQUIRE(imu.begin(0) == Status::Ok);
+  CHECK(imu.update(60000) == Status::NoData);
+  CHECK(dev.regs[0x3A] == 0);
+  for (int i = 0; i < 300; ++i) dev.pushSample(131);
+  CHECK(imu.update(61000) == Status::Ok);
+  CHECK(imu.counters().fifoResets == 0);
+}

@@ -4,19 +4,23 @@
 // Raw-gyro mode (begin(); needs no firmware): the FIFO is fed with gyro samples at the configured
 // rate (200 Hz); update() reads the complete samples the FIFO holds (at most
 // maxFifoBytesPerUpdate bytes, in transfers of at most 32 bytes) and integrates yaw with the chip's
-// own sample period, never with loop timing. Bias: calibrateAtRest() (non-blocking), then a
+// own sample period, never with loop timing. Per sample there is only integer work (the Z counts
+// are summed; the bias estimates sum counts and squares); the float work is once per read, and
+// once per block of the bias estimates. Bias: calibrateAtRest() (non-blocking), then a
 // zero-velocity update while the caller says the robot is stationary.
 //
 // DMP mode (beginDmp(); needs a MotionApps image the user supplies, PROGMEM on AVR): the image is
 // uploaded one verified chunk (<= 16 bytes, never across a 256-byte bank) per update(), the program
-// start and output rate are set, and the 42- or 28-byte packets give yaw, pitch and roll.
+// start and output rate are set, and the 42- or 28-byte packets give yaw, pitch and roll. Its code
+// is reached only through a pointer that beginDmp() sets: a sketch calling begin() alone links none.
 //
 // Faults, and what the driver does (counted in counters()):
-//   - FIFO overflow (INT_STATUS bit or count 1024), a count that is not a whole number of samples or
-//     packets (checked twice), or a packet whose quaternion is not unit length -> FIFO reset,
-//     update() returns FifoOverflow. The lost time is estimated from host time (nowUs): in raw mode
-//     it is integrated with the last measured rate (the rate of the last batch); in DMP mode the
-//     next packet's quaternion already holds the rotation, the host time only picks the turn count.
+//   - FIFO overflow (count 1024, or the INT_STATUS bit once the count nears 512), a count that is
+//     not a whole number of samples or packets (checked twice), or a packet whose quaternion is not
+//     unit length -> FIFO reset, update() returns FifoOverflow. The lost time is estimated from host
+//     time (nowUs): in raw mode it is integrated with the last measured rate (the rate of the last
+//     read); in DMP mode the next packet's quaternion already holds the rotation, the host time only
+//     picks the turn count.
 //   - a failed transfer -> its status, then back-off (no bus access for 1, 2, 4 ... 128 ms);
 //     after 3 failures in a row the chip is re-initialised once the bus answers again.
 //   - no sample for noDataTimeoutMs (chip reset or asleep behind our back), or the rate, filter,
@@ -25,7 +29,7 @@
 //   - nothing at the address -> begin() returns NoDevice after one transfer.
 // No call blocks on anything but a bounded number of bus transfers: update() makes at most 11
 // (about 140 bytes with the default 128-byte FIFO budget: ~4 ms at 400 kHz, ~14 ms at 100 kHz;
-// lower maxFifoBytesPerUpdate on a slow bus). Typical: 3 transfers, 11 bytes per 50 Hz loop.
+// lower maxFifoBytesPerUpdate on a slow bus). Typical: 2 transfers, 10 bytes per 50 Hz loop.
 #ifndef ENCODERLESS_IMU_MPU6050_H
 #define ENCODERLESS_IMU_MPU6050_H
 
@@ -349,9 +353,17 @@ class Mpu6050 {
 
   Status resetFifoCommand() { return writeReg(mpu6050::kUserCtrl, uint8_t(userCtrlRun() | mpu6050::kUserFifoReset)); }
 
+  /// Reads (and so clears) INT_STATUS: FifoOverflow if its overflow bit was set, else Ok or a bus status.
+  Status readIntStatus() {
+    uint8_t st = 0;
+    const Status s = readRegs(mpu6050::kIntStatus, &st, 1);
+    return s == Status::Ok && (st & mpu6050::kIntFifoOverflow) ? Status::FifoOverflow : s;
+  }
+
   ENCODERLESS_ALWAYS_INLINE Status settle() {
     if (!due()) return Status::Busy;
-    const Status s = resetFifoCommand();
+    Status s = readIntStatus();  // a stale overflow bit would fake one later
+    if (s == Status::Ok || s == Status::FifoOverflow) s = resetFifoCommand();
     if (s != Status::Ok) return s;
     startRunning();
     return Status::NoData;
@@ -560,13 +572,19 @@ class Mpu6050 {
     return done > 0 ? Status::Ok : Status::NoData;
   }
 
-  /// INT_STATUS overflow bit, a full FIFO, or a count that is not a whole number of items (looked at
-  /// twice: the chip may have been writing one) -> FIFO reset. Ok if the FIFO can be read.
+  /// A full FIFO, the INT_STATUS overflow bit, or a count that is not a whole number of items
+  /// (looked at twice: the chip may have been writing one) -> FIFO reset. Ok if the FIFO can be read.
+  /// On overflow the chip drops the oldest bytes and stays full, so only a count near the smallest
+  /// FIFO of the family (512 bytes, MPU6500 class) can hide one: INT_STATUS is read only then, which
+  /// saves a transfer on every ordinary read.
   ENCODERLESS_ALWAYS_INLINE Status checkFifo(uint16_t& count) {
-    uint8_t st = 0;
-    Status s = readRegs(mpu6050::kIntStatus, &st, 1);
-    if (s != Status::Ok) return s;
-    bool bad = (st & mpu6050::kIntFifoOverflow) || count >= mpu6050::kFifoSize;
+    bool bad = false;
+    Status s;
+    if (count >= mpu6050::kFifoSizeSmall - 16) {
+      s = readIntStatus();  // also clears the bit of an overflow that the count shows
+      if (s != Status::Ok && s != Status::FifoOverflow) return s;
+      bad = s == Status::FifoOverflow || count >= mpu6050::kFifoSize;
+    }
     if (!bad && count % itemSize_ != 0) {
       s = readCount(count);
       if (s != Status::Ok) return s;

@@ -75,6 +75,7 @@ constexpr uint8_t kBankUser = 0x20;
 
 // --- FIFO and DMP memory ---
 constexpr uint16_t kFifoSize = 1024;      ///< MPU6050 (MPU6500-class chips: 512, see isKnownWhoAmI)
+constexpr uint16_t kFifoSizeSmall = 512;  ///< MPU6500-class chips
 constexpr uint16_t kDmpBankSize = 256;
 constexpr uint16_t kDmpMemorySize = 4096;  ///< 16 banks; the 6.12 image (3062 bytes) needs 12
 constexpr uint8_t kDmpChunkSize = 16;     ///< largest upload chunk the MotionApps loaders use
