@@ -106,9 +106,10 @@ class WireBusT {
       const uint8_t n = len < kReadChunk ? len : kReadChunk;
       const Status s = transmit(addr7, reg, buf, 0, n == 0);
       if (s != Status::Ok || n == 0) return s;
-      const uint8_t got = uint8_t(wire_.requestFrom(addr7, n));
+      wire_.requestFrom(addr7, n);
       uint8_t i = 0;
-      while (i < got && i < n && wire_.available() > 0) buf[i++] = uint8_t(wire_.read());
+      // read() says -1 past what requestFrom() received: no count or available() needed.
+      for (int c; i < n && (c = wire_.read()) >= 0;) buf[i++] = uint8_t(c);
       if (i < n) return fail(timedOut() ? Status::BusTimeout : (i == 0 ? Status::BusNack : Status::BusError));
       buf += n;
       len = uint8_t(len - n);

@@ -165,9 +165,10 @@ class MotionPlanner {
       const bool stalling = err > cfg_.stallErrorDeg && rate < cfg_.stallRateDps;
       if (!(settling || stalling) || settling != st_.holdSettle) st_.holdS = 0.0f;
       st_.holdSettle = settling;
-      if (settling || stalling) st_.holdS += dtS;
-      if (settling && st_.holdS >= cfg_.turnSettleS) return finish();
-      if (stalling && st_.holdS >= cfg_.stallTimeS) return fail(Status::Stalled);
+      if (settling || stalling) {
+        st_.holdS += dtS;
+        if (st_.holdS >= (settling ? cfg_.turnSettleS : cfg_.stallTimeS)) return settling ? finish() : fail(Status::Stalled);
+      }
       pidTarget = yawDeg + clamp(togo, -170.0f, 170.0f);
     } else if (k == SegmentKind::Pause) {
       return Status::Busy;
