@@ -234,6 +234,27 @@ TEST_CASE("bytes and transfers per update, and the per-update bound") {
   CHECK(r.imu.counters().fifoResets == 0);
 }
 
+TEST_CASE("a busy loop skips the bus while no sample can be due, and still reads every sample at once") {
+  Mpu6050Params p;
+  Rig r(p);
+  r.loopUs = 1000;  // the world's step: the fastest loop this rig has
+  REQUIRE(r.imu.begin(r.now) == Status::Ok);
+  r.rest(0.5);
+  const uint32_t t0 = r.bus.transfers();
+  const uint32_t s0 = r.imu.counters().samples;
+  int waiting = 0;
+  for (int i = 0; i < 2000; ++i) {
+    r.run(0.001, [](double) { return 30.0; });
+    if (r.chip.fifoCount() > 0) ++waiting;  // a sample the update just after its arrival left unread
+  }
+  const double perSample = double(r.bus.transfers() - t0) / double(r.imu.counters().samples - s0);
+  MESSAGE("1 ms loop: " << perSample << " transfers per 5 ms sample (5 updates)");
+  CHECK(waiting == 0);
+  // The count read that finds the sample, its data, and one early count read: 6 without the hold.
+  CHECK(perSample < 3.2);
+  CHECK(r.imu.counters().samples - s0 >= 399);
+}
+
 TEST_CASE("calibrateAtRest restarts when the robot is bumped and reports Moved if it never rests") {
   Mpu6050Params p;
   p.biasDps[2] = 2.0;

@@ -96,18 +96,16 @@ TEST_CASE("begin writes the configuration; update integrates FIFO samples with t
   for (int i = 0; i < 100; ++i) dev.pushSample(131);
   uint32_t t = 60000;
   for (int k = 0; k < 10; ++k) {
-    t += 1000;  // the host calls fast: only the chip period counts
+    t += 2000;  // the host calls fast: only the chip period counts
     imu.update(t);
   }
   CHECK(imu.counters().samples == 100);
   CHECK(imu.yawDeg() == doctest::Approx(1.0f).epsilon(1e-5));
   CHECK(bus.maxRead <= 32);
-  CHECK(imu.update(t + 1000) == Status::NoData);  // empty FIFO: one count read, back at once
+  CHECK(imu.update(t + 10000) == Status::NoData);  // empty FIFO: one count read, back at once
   for (int i = 0; i < 50; ++i) dev.pushSample(-262);  // -2 deg/s for 0.5 s
-  imu.update(t + 2000);
-  imu.update(t + 3000);
-  imu.update(t + 4000);
-  imu.update(t + 5000);
+  imu.update(t + 20000);
+  imu.update(t + 30000);
   CHECK(fabsf(imu.yawDeg()) < 1e-4f);
   CHECK(imu.rateDps() == doctest::Approx(-2.0f).epsilon(1e-4));
 }
@@ -149,22 +147,22 @@ TEST_CASE("INT_STATUS overflow bit: read once the count nears 512 (MPU6500-class
   CHECK(imu.update(60000) == Status::NoData);
   dev.regs[0x3A] = 0x10;  // a 512-byte FIFO that overflowed holds 512 bytes
   for (int i = 0; i < 256; ++i) dev.pushSample(0);
-  CHECK(imu.update(61000) == Status::FifoOverflow);
+  CHECK(imu.update(70000) == Status::FifoOverflow);
   CHECK(imu.counters().fifoResets == 1);
   CHECK(dev.fifo.empty());
   // A short FIFO cannot hide an overflow (the chip keeps it full): no INT_STATUS read for it.
   dev.regs[0x3A] = 0x10;
   for (int i = 0; i < 4; ++i) dev.pushSample(131);
-  CHECK(imu.update(62000) == Status::Ok);
+  CHECK(imu.update(80000) == Status::Ok);
   CHECK(imu.counters().fifoResets == 1);
   CHECK(dev.regs[0x3A] == 0x10);
   // A full 1024-byte FIFO is an overflow by its count; the bit is read (cleared) with it.
   for (int i = 0; i < 512; ++i) dev.pushSample(0);
-  CHECK(imu.update(63000) == Status::FifoOverflow);
+  CHECK(imu.update(90000) == Status::FifoOverflow);
   CHECK(dev.regs[0x3A] == 0);
   // ...so a long but legal backlog later is not taken for an overflow.
   for (int i = 0; i < 300; ++i) dev.pushSample(131);
-  CHECK(imu.update(64000) == Status::Ok);
+  CHECK(imu.update(100000) == Status::Ok);
   CHECK(imu.counters().fifoResets == 2);
 }
 
@@ -178,6 +176,6 @@ TEST_CASE("a stale INT_STATUS overflow bit from before begin() is cleared while 
   CHECK(imu.update(60000) == Status::NoData);
   CHECK(dev.regs[0x3A] == 0);
   for (int i = 0; i < 300; ++i) dev.pushSample(131);
-  CHECK(imu.update(61000) == Status::Ok);
+  CHECK(imu.update(70000) == Status::Ok);
   CHECK(imu.counters().fifoResets == 0);
 }

@@ -378,6 +378,7 @@ class Mpu6050 {
     }
     state_ = State::Running;
     deadlineIn(uint32_t(cfg_.configCheckMs) * 1000u);
+    fifoEmptyNow();  // the FIFO was just reset
   }
 
   Status reinit() {
@@ -532,9 +533,12 @@ class Mpu6050 {
     const Status s = resetFifoCommand();
     fifoSuspect_ = s != Status::Ok;  // if so, try again next time
     if (fifoSuspect_) return s;
+    fifoEmptyNow();
     fillGap(!dmp_ || !havePrevYaw_);
     return Status::FifoOverflow;
   }
+
+  void fifoEmptyNow() { emptyAtUs_ = quietUntilUs_ = now_; }
 
   Status readCount(uint16_t& count) {
     uint8_t c[2] = {0, 0};
@@ -544,6 +548,8 @@ class Mpu6050 {
   }
 
   Status poll() {
+    // No sample can have arrived yet (see below): a busy loop does not pay a bus transfer for nothing.
+    if (!reached(now_, quietUntilUs_)) return Status::NoData;
     if (fifoSuspect_) return resetFifo();
     Status s;
     if (cfg_.configCheckMs && due()) {
@@ -556,7 +562,10 @@ class Mpu6050 {
     uint16_t count = 0;
     s = readCount(count);
     if (s != Status::Ok) return s;
-    if (count == 0) return elapsedUs(now_, lastSampleHostUs_) > noDataUs() ? reinit() : Status::NoData;
+    if (count == 0) {
+      fifoEmptyNow();
+      return elapsedUs(now_, lastSampleHostUs_) > noDataUs() ? reinit() : Status::NoData;
+    }
     s = checkFifo(count);
     if (s != Status::Ok) return s;
     const uint8_t size = itemSize_;
@@ -566,7 +575,19 @@ class Mpu6050 {
     if (take > available) take = available;
     uint16_t done = 0;
     s = dmp_ ? dmp_(*this, take, &done) : readRaw(take, done);
-    if (done > 0) lastSampleHostUs_ = now_ - uint32_t(available - done) * periodUs();
+    if (done > 0) {
+      const uint16_t left = uint16_t(available - done);
+      const uint32_t p = periodUs();
+      lastSampleHostUs_ = now_ - uint32_t(left) * p;
+      if (left == 0 && s == Status::Ok) {
+        // The FIFO was empty at emptyAtUs_ and is again: the newest sample came after that, so the
+        // next one comes at least a period after it (less 1/16 for the chip's clock tolerance).
+        // emptyAtUs_ is never old (every empty read, drain and reset sets it): no wrap to fear.
+        const uint32_t quiet = emptyAtUs_ + p - (p >> 4);
+        fifoEmptyNow();
+        quietUntilUs_ = quiet;
+      }
+    }
     if (s == Status::FifoOverflow) return resetFifo();  // a DMP packet that cannot be one: misaligned
     if (s != Status::Ok) return s;
     return done > 0 ? Status::Ok : Status::NoData;
@@ -733,6 +754,8 @@ class Mpu6050 {
   uint32_t now_ = 0;
   uint32_t nextUs_ = 0;  // deadline of the state: settle or reset wait, next config check, or back-off end
   uint32_t lastSampleHostUs_ = 0;
+  uint32_t emptyAtUs_ = 0;     // host time the FIFO was last known empty
+  uint32_t quietUntilUs_ = 0;  // no new sample before this (poll() skips the bus)
   float dpsPerCount_ = 1.0f / 65.5f;
   float periodS_ = 0.005f;
   uint16_t periodTicks_ = 40;
