@@ -35,6 +35,7 @@ CalibrationStore<EepromStorage> store(eeprom);
 CalibrationRecord calibration;
 float speedCmS = 5;
 bool wallBounce = false;
+uint16_t turnSeed = 1;
 
 // The stored calibration, or the thesis's defaults when none is stored or it is not plausible.
 Status loadStored() {
@@ -125,7 +126,8 @@ void loop() {
                       (robot.ir.status() == Status::Ok && robot.ir.distanceCm() < 15);
     if (robot.motion.currentSegment() == SegmentKind::Drive && wall) {
       robot.motion.stop();
-      robot.motion.turn(random(90, 271));
+      turnSeed = turnSeed * 25173u + 13849u;  // a tiny generator: random() costs 300 B of flash
+      robot.motion.turn(90 + turnSeed % 181);  // 90-270 deg, away from the wall
     } else if (robot.motion.isDone()) {
       robot.motion.drive(speedCmS, 0);
     }
