@@ -18,10 +18,9 @@ inline ServoMap servoMapFromCalibration(const ServoSideCalib& a, const ServoSide
     const ServoSideCalib& s = i == 0 ? a : b;
     d[i] = ServoMap::lineThrough(s.deadZonePulseUs, s.deadZoneRateRadS, s.topPulseUs, s.topRateRadS);
   }
-  // The positive direction first: one call of set() (and no float comparison: a sign bit).
-  const uint8_t pos = detail::floatBits(d[0].topRateRadS) >> 31 ? 1 : 0;
   ServoMap m;
-  m.set(d[pos], d[pos ^ 1]);
+  if (d[0].topRateRadS > 0.0f) m.set(d[0], d[1]);
+  else m.set(d[1], d[0]);
   return m;
 }
 

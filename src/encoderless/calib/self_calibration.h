@@ -546,18 +546,16 @@ class SelfCalibration {
 
   // The side's top is the pulse just measured (pulseUs_).
   void sideFitted() {
-    const float k = fit_.slope();  // 0 when the fit is not valid
-    if (k == 0.0f) {
+    if (!fit_.valid() || fit_.slope() == 0.0f) {
       failMotor(sideMotor(), pulseUs_);
       return;
     }
     // The least-squares line over the moving steps: where it meets zero is the dead-zone edge of
     // the map; stored as two points on the line so the record rebuilds exactly this line.
-    const float mx = fit_.meanX(), my = fit_.meanY();
-    float zero = mx - my / k;
-    float edgeRate = my + k * (float(edgePulseUs_) - mx);
-    const float topRate = my + k * (float(pulseUs_) - mx);
-    if (((detail::floatBits(edgeRate) ^ detail::floatBits(topRate)) >> 31) != 0) {  // the line meets zero outside the band: start it at the edge
+    float zero = fit_.meanX() - fit_.meanY() / fit_.slope();
+    float edgeRate = fit_.predict(float(edgePulseUs_));
+    const float topRate = fit_.predict(float(pulseUs_));
+    if (edgeRate * topRate < 0.0f) {  // the line meets zero outside the band: start it at the edge
       edgeRate = 0.0f;
       zero = float(edgePulseUs_);
     }
@@ -828,7 +826,7 @@ class SelfCalibration {
     }
     // The ranger's value changes only every ~38 ms (3.4 deg at 90 deg/s): a level's crossing is
     // interpolated between the two readings around it, at the angles where each first appeared.
-    if (s.lastSeen && detail::floatBits(d) == detail::floatBits(s.lastD)) return;
+    if (s.lastSeen && d == s.lastD) return;
     const bool wasSeen = s.lastSeen;
     const float d0 = s.lastD, y0 = s.lastY;
     s.lastSeen = true;
@@ -848,14 +846,14 @@ class SelfCalibration {
       } else if (s.belowMask & bit) {  // coming out of a dip tens of degrees wide (not a glint)
         s.belowMask &= uint8_t(~bit);
         if (yc - s.downDeg[k] > 15.0f) {
-          s.midSum += s.downDeg[k] + yc;  // twice the middle
+          s.midSum += 0.5f * (s.downDeg[k] + yc);
           ++s.midCount;
         }
       }
     }
     // The dip is over once the lowest level is left again: close this sighting.
     if (d > level - 2.0f && s.midCount > 0 && s.belowMask == 0) {
-      const float mid = s.midSum / float(2 * s.midCount);
+      const float mid = s.midSum / float(s.midCount);
       if (scaleSightings_ == 0) s.firstMid = mid;
       s.lastMid = mid;
       ++scaleSightings_;
