@@ -131,7 +131,7 @@ class MotionPlanner {
   ENCODERLESS_PLANNER_NOCLONE Status update(uint32_t nowUs, float yawDeg) {
     if (!st_.begun) begin(nowUs, yawDeg);
     const float dtS = elapsedS(nowUs, st_.lastUs);
-    if (dtS < cfg_.controlPeriodS) return isDone() ? st_.status : Status::Busy;
+    if (orderedLess(dtS, cfg_.controlPeriodS)) return isDone() ? st_.status : Status::Busy;
     if (nowUs != st_.lastUs) {
       // Low-pass of the rate dYaw/dt with time constant tau, one division: the yaw is continuous,
       // so the plain difference is the rotation.
@@ -161,13 +161,14 @@ class MotionPlanner {
       const float togo = st_.currentTarget - yawDeg;
       const float err = absOf(togo), rate = absOf(st_.rateDps);
       // One timer: settling (near the goal) and stalling (far from it) never count at once.
-      const bool settling = err < cfg_.turnToleranceDeg && rate < cfg_.turnRateToleranceDps;
-      const bool stalling = err > cfg_.stallErrorDeg && rate < cfg_.stallRateDps;
+      // (Magnitudes and times: compared as integers, see motor/float_order.h.)
+      const bool settling = orderedLess(err, cfg_.turnToleranceDeg) && orderedLess(rate, cfg_.turnRateToleranceDps);
+      const bool stalling = orderedLess(cfg_.stallErrorDeg, err) && orderedLess(rate, cfg_.stallRateDps);
       if (!(settling || stalling) || settling != st_.holdSettle) st_.holdS = 0.0f;
       st_.holdSettle = settling;
       if (settling || stalling) {
         st_.holdS += dtS;
-        if (st_.holdS >= (settling ? cfg_.turnSettleS : cfg_.stallTimeS)) return settling ? finish() : fail(Status::Stalled);
+        if (!orderedLess(st_.holdS, settling ? cfg_.turnSettleS : cfg_.stallTimeS)) return settling ? finish() : fail(Status::Stalled);
       }
       pidTarget = yawDeg + clamp(togo, -170.0f, 170.0f);
     } else if (k == SegmentKind::Pause) {
@@ -179,7 +180,7 @@ class MotionPlanner {
       const float remainingCm = drive ? 3e38f : absOf(st_.seg.distanceCm) - st_.doneCm;
       v = rampSpeed(dtS, remainingCm);
       // End when the next step would pass the goal by more than it falls short now.
-      if (0.5f * v * dtS >= remainingCm) return finish();
+      if (!orderedLess(0.5f * v * dtS, remainingCm)) return finish();
       const float progress = drive ? elapsedS(nowUs, st_.segStartUs) : st_.doneCm;  // s or cm
       st_.currentTarget = st_.targetDeg + st_.headingRate * progress;
       feedForwardDps = drive ? st_.headingRate : st_.headingRate * v;
@@ -280,7 +281,8 @@ class MotionPlanner {
     // (A path of length 0 ends at its first update, before its rate is used.)
     st_.headingRate = k == SegmentKind::Drive ? s.yawRateDps : (isPath(k) ? s.headingDeltaDeg / total : 0.0f);
     const float m = motors_.maxYawRateDps();
-    const float limit = cfg_.turnRateLimitDps > 0.0f && cfg_.turnRateLimitDps < m ? cfg_.turnRateLimitDps : m;
+    const float lim = cfg_.turnRateLimitDps;
+    const float limit = floatBits(lim) > 0 && orderedLess(lim, m) ? lim : m;
     pid_.reset();
     pid_.setOutputLimit(limit);
     // Timeout = factor x the time the segment should take + a margin. A turn's own part is at
@@ -290,11 +292,11 @@ class MotionPlanner {
     if (k != SegmentKind::Drive && k != SegmentKind::Pause) {
       const float v = s.speedCmS;  // 0 for a turn, whose distance is 0 too
       // (The ramp never makes a path faster than asked, so its own speed sets the time.)
-      const float expectS = total / maxOf(v, 0.01f) + v / cfg_.accelCmS2 +
-                            absOf(s.headingDeltaDeg) / maxOf(0.5f * limit, 1.0f) + (k == SegmentKind::Turn ? 1.0f : 0.0f);
+      const float expectS = total / orderedMax(v, 0.01f) + v / cfg_.accelCmS2 +
+                            absOf(s.headingDeltaDeg) / orderedMax(0.5f * limit, 1.0f) + (k == SegmentKind::Turn ? 1.0f : 0.0f);
       limitS = cfg_.timeoutFactor * expectS + cfg_.timeoutMarginS;
     }
-    st_.limitUs = secondsToUs(minOf(limitS, 4000.0f));  // within uint32_t microseconds
+    st_.limitUs = secondsToUs(orderedMin(limitS, 4000.0f));  // within uint32_t microseconds
     return true;
   }
 
@@ -303,10 +305,10 @@ class MotionPlanner {
   ENCODERLESS_PLANNER_NOCLONE float rampSpeed(float dtS, float remainingCm) const {
     const float a = cfg_.accelCmS2;
     float v = absOf(st_.seg.speedCmS);  // a drive's is signed
-    const float room = 2.0f * a * maxOf(remainingCm, 0.0f);
-    if (v * v > room) v = sqrtf(room);
-    v = maxOf(v, minOf(cfg_.minSpeedCmS, absOf(st_.seg.speedCmS)));
-    return minOf(v, absOf(st_.speedCmS) + a * dtS);
+    const float room = 2.0f * a * orderedMax(remainingCm, 0.0f);
+    if (orderedLess(room, v * v)) v = sqrtf(room);
+    v = orderedMax(v, orderedMin(cfg_.minSpeedCmS, absOf(st_.seg.speedCmS)));
+    return orderedMin(v, absOf(st_.speedCmS) + a * dtS);
   }
 
   // Heading PID plus feed-forward. What gets integrated is the speed of what the mixer actually

@@ -9,6 +9,7 @@
 
 #include "../core/numeric.h"
 #include "../core/status.h"
+#include "../motor/float_order.h"
 
 namespace encoderless {
 
@@ -23,16 +24,14 @@ class SpeedModel {
   /// forward (backward = false) or backward. Points are kept sorted by command. Returns
   /// InvalidArgument for non-positive or non-finite values, QueueFull when kMaxPoints are held.
   Status addPoint(bool backward, float commandRadS, float speedCmS) {
-    // NaN fails the comparisons; with both positive, the sum is infinite if either is.
-    if (!(commandRadS > 0.0f) || !(speedCmS > 0.0f) || !isFiniteF(commandRadS + speedCmS))
-      return Status::InvalidArgument;
+    if (!positiveFinite(commandRadS) || !positiveFinite(speedCmS)) return Status::InvalidArgument;
     const uint8_t d = backward ? 1 : 0;
     if (count_[d] >= kMaxPoints) return Status::QueueFull;
     float* const first = cmd_[d];
     float* c = first + count_[d];  // insertion sort from the end
     float* v = spd_[d] + count_[d];
     ++count_[d];
-    for (; c != first && c[-1] > commandRadS; --c, --v) {
+    for (; c != first && orderedLess(commandRadS, c[-1]); --c, --v) {
       *c = c[-1];
       *v = v[-1];
     }
@@ -77,12 +76,12 @@ class SpeedModel {
     const uint8_t last = uint8_t(count_[d] - 1);
     uint8_t i = 0;
     float x0 = 0.0f, y0 = 0.0f;
-    for (; i < last && ax > xs[i]; ++i) {
+    for (; i < last && orderedLess(xs[i], ax); ++i) {
       x0 = xs[i];
       y0 = ys[i];
     }
     const float dx = xs[i] - x0;
-    const float y = dx > 0.0f ? y0 + (ys[i] - y0) * (ax - x0) / dx : ys[i];
+    const float y = floatBits(dx) > 0 ? y0 + (ys[i] - y0) * (ax - x0) / dx : ys[i];
     return d ? -y : y;
   }
 

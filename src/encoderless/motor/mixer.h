@@ -59,7 +59,7 @@ inline MixResult mixRates(const ServoMap& left, const ServoMap& right, float for
 
   // Each wheel's share of the yaw rate, clamped to what both wheels can give.
   float y = isFiniteF(yawRateDps) ? (0.5f * kRadPerDeg) * yawRateDps : 0.0f;
-  const float yHi = minOf(lp, rp), yLo = maxOf(ln, rn);
+  const float yHi = orderedMin(lp, rp), yLo = maxOf(ln, rn);
   const float yc = clamp(y, yLo, yHi);
   m.yawSaturated = yc != y;
   y = yc;
@@ -68,9 +68,10 @@ inline MixResult mixRates(const ServoMap& left, const ServoMap& right, float for
   // y + s*c: the wheel that c drives down keeps above its low limit, the other below its high one.
   // One division, and only when the command is cut.
   const float a = absOf(c);
-  const float room = c > 0.0f ? minOf(y - ln, rp - y) : minOf(lp - y, y - rn);
-  if (a > room) {
-    m.speedScale = maxOf(room, 0.0f) / a;  // room < 0 cannot happen with y inside; guards rounding
+  // (Magnitudes: compared as integers, see float_order.h.)
+  const float room = floatBits(c) > 0 ? orderedMin(y - ln, rp - y) : orderedMin(lp - y, y - rn);
+  if (orderedLess(room, a)) {
+    m.speedScale = orderedMax(room, 0.0f) / a;  // room < 0 cannot happen with y inside; guards rounding
     m.speedScaled = true;
   }
   m.forwardRadS = m.speedScale * c;

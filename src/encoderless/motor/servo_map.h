@@ -11,6 +11,7 @@
 
 #include "../core/numeric.h"
 #include "../core/status.h"
+#include "float_order.h"
 
 namespace encoderless {
 
@@ -81,7 +82,7 @@ class ServoMap {
 
   /// set() is the only way in, and it stores a positive top rate only with two usable lines (an
   /// empty map holds zeros), so one sign test says it.
-  bool valid() const { return positive_.topRateRadS > 0.0f; }
+  bool valid() const { return floatBits(positive_.topRateRadS) > 0; }
   const ServoDirection& positive() const { return positive_; }
   const ServoDirection& negative() const { return negative_; }
   /// Middle of the dead band (µs): what to write when pulses must keep going but the wheel must not turn.
@@ -99,10 +100,10 @@ class ServoMap {
   /// beyond the linear region the pulse is the top of the region and saturated is set.
   ServoCommand toPulse(float omegaRadS) const {
     ServoCommand c = {stopPulseUs_, true, false};
-    if (!valid() || !isFiniteF(omegaRadS) || absOf(omegaRadS) < kServoStopRateRadS) return c;
-    const ServoDirection& d = omegaRadS > 0.0f ? positive_ : negative_;
+    if (!valid() || !isFiniteF(omegaRadS) || orderedLess(absOf(omegaRadS), kServoStopRateRadS)) return c;
+    const ServoDirection& d = floatBits(omegaRadS) > 0 ? positive_ : negative_;
     float f = omegaRadS / d.topRateRadS;  // > 0
-    if (f > 1.0f) {
+    if (orderedLess(1.0f, f)) {
       f = 1.0f;
       c.saturated = true;
     }
