@@ -73,6 +73,7 @@ class SpeedModel {
     const float* xs = inverse ? spd_[d] : cmd_[d];
     const float* ys = inverse ? cmd_[d] : spd_[d];
     const float ax = absOf(x);
+    if (floatBits(ax) == 0) return 0.0f;  // standing still (every turn): no division
     const uint8_t last = uint8_t(count_[d] - 1);
     uint8_t i = 0;
     float x0 = 0.0f, y0 = 0.0f;
