@@ -10,9 +10,9 @@
 // Serial output drains at the baud rate through a 64-byte buffer, an EEPROM byte write 3.4 ms,
 // delay() what it says. The sketch's own computation is charged by the compute model (on unless
 // EL_SIM_COMPUTE=0): figures measured on the AVR build, at the Arduino call that follows the work
-// (each Wire.requestFrom 104 µs of driver work, a control step 1052 µs before its first servo
-// write...; arduino_sim.h has them and where they come from). A servo acts on a written width
-// when that pulse has ended (EL_SIM_SERVO_PULSE=0: at once).
+// (driver work per Wire.requestFrom, a control step's before its first servo write...;
+// arduino_sim.h has them and where they come from). A servo acts on a written width when that
+// pulse has ended (EL_SIM_SERVO_PULSE=0: at once).
 // Host-only, C++17.
 #ifndef ARDUINO_SIM_ARDUINO_H
 #define ARDUINO_SIM_ARDUINO_H

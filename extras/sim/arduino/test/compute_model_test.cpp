@@ -76,7 +76,7 @@ TEST_CASE("compute model: each requestFrom costs the driver's work on top of the
     Wire.begin();
     Wire.setClock(400000);
     registerRead();
-    // (2 + 3 bytes) x 25 µs of bus, and with the model the driver's 104 µs.
+    // (2 + 3 bytes) x 25 µs of bus, and with the model the driver's work.
     CHECK(b.nowUs() == 125u + (compute ? arduino_sim::costs().computeI2cReadUs : 0u));
     arduino_sim::end();
   }
