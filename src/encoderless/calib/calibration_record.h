@@ -129,6 +129,10 @@ inline uint32_t floatBits(float v) {
   return bits;
 }
 
+/// a < b for a, b >= +0 and not NaN (e.g. distances): positive IEEE floats order like their
+/// bits, so this is an integer comparison (on AVR a float one is a library call plus moves).
+inline bool lessPositive(float a, float b) { return floatBits(a) < floatBits(b); }
+
 inline bool sideOk(const ServoSideCalib& s) {
   if (!pulseOk(s.stopPulseUs) || !pulseOk(s.deadZonePulseUs) || !pulseOk(s.topPulseUs)) return false;
   if (uint8_t(s.yawSign + 1) > 2 || s.reserved != 0) return false;

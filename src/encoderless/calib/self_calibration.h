@@ -370,7 +370,7 @@ class SelfCalibration {
 
   /// The IR reading as the steps use it: true with its distance when Ok (and, with tooClose,
   /// when closer than the ranger's first 10 cm, reported as wallMinCm).
-  bool irCm(float& d, bool tooClose = false) const {
+  bool irCm(float& d, bool tooClose = false) const {  // an Ok distance is positive (10-80 cm)
     d = robot_.ir.distanceCm();
     const Status s = robot_.ir.status();
     if (tooClose && s == Status::TooClose) {
@@ -383,7 +383,7 @@ class SelfCalibration {
   // ---------------------------------------------------------------- wall check
   void wallCheck() {
     float d;
-    const bool ok = irCm(d) && d >= Cfg::wallMinCm && d <= Cfg::wallMaxCm;
+    const bool ok = irCm(d) && !detail::lessPositive(d, Cfg::wallMinCm) && !detail::lessPositive(float(Cfg::wallMaxCm), d);
     if (!ok) wallSeen_ = 0;
     else if (irFresh_ && ++wallSeen_ >= 5) {  // five fresh readings in a row: a wall, not a glint
       startGyro();
@@ -836,8 +836,8 @@ class SelfCalibration {
     const float degPerCm = (y - y0) / (d - d0);  // d != d0 here
     float level = s.levelCm;
     for (uint8_t k = 0; k < kScaleLevels; ++k, level += 2.0f) {
-      const bool in = d < level;
-      if (in == (d0 < level)) continue;  // this level was not crossed
+      const bool in = detail::lessPositive(d, level);
+      if (in == detail::lessPositive(d0, level)) continue;  // this level was not crossed
       const float yc = y0 + (level - d0) * degPerCm;
       const uint8_t bit = uint8_t(1u << k);
       if (in) {  // going in
@@ -852,7 +852,7 @@ class SelfCalibration {
       }
     }
     // The dip is over once the lowest level is left again: close this sighting.
-    if (d > level - 2.0f && s.midCount > 0 && s.belowMask == 0) {
+    if (detail::lessPositive(level - 2.0f, d) && s.midCount > 0 && s.belowMask == 0) {
       const float mid = s.midSum / float(s.midCount);
       if (scaleSightings_ == 0) s.firstMid = mid;
       s.lastMid = mid;
@@ -915,8 +915,8 @@ class SelfCalibration {
     float d0;
     const bool ok = irCm(d0);
     const Status s = robot_.ir.status();
-    const bool far = s == Status::OutOfRange || (ok && d0 > Cfg::farCm + 2.0f);
-    const bool near = s == Status::TooClose || (ok && d0 <= Cfg::nearCm + 5.0f);
+    const bool far = s == Status::OutOfRange || (ok && detail::lessPositive(Cfg::farCm + 2.0f, d0));
+    const bool near = s == Status::TooClose || (ok && !detail::lessPositive(Cfg::nearCm + 5.0f, d0));
     positioning_ = !thesisSpeed() && !far && !near;
     firstToward_ = !near;
 #if ENCODERLESS_WITH_THESIS_MODE
@@ -985,7 +985,7 @@ class SelfCalibration {
     }
 #endif
     if (positioning_) {
-      if ((valid && d > Cfg::farCm + 2.0f) || robot_.ir.status() == Status::OutOfRange) {
+      if ((valid && detail::lessPositive(Cfg::farCm + 2.0f, d)) || robot_.ir.status() == Status::OutOfRange) {
         positioning_ = false;
         robot_.motors.stop();
         startPhase(0);
@@ -994,7 +994,7 @@ class SelfCalibration {
     }
     // The first half second is the ramp up: left out of the fit.
     if (phaseUs() > 500000u) runFit_.add(now_, d, fitValid);
-    const bool past = valid && (toward ? d < Cfg::nearCm : d > Cfg::farCm + 2.0f);
+    const bool past = valid && (toward ? detail::lessPositive(d, Cfg::nearCm) : detail::lessPositive(Cfg::farCm + 2.0f, d));
     const bool outOfRange = robot_.ir.status() == Status::OutOfRange && !toward;
     if (!past && !outOfRange) return;
     robot_.motors.stop();

@@ -19,6 +19,7 @@
 #include "../core/numeric.h"
 #include "../core/status.h"
 #include "../core/timing.h"
+#include "calibration_record.h"
 
 namespace encoderless {
 
@@ -43,18 +44,18 @@ class SpeedRunFit {
   /// has left the stretch by its far side (later readings are ignored).
   ENCODERLESS_AVR_NOINLINE bool add(uint32_t tUs, float cm, bool valid) {
     if (state_ == kAfter) return true;
-    if (!valid || !isFiniteF(cm)) return false;
+    if (!valid || !isFiniteF(cm)) return false;  // a valid distance is positive (10-80 cm)
     if (state_ == kBefore) {
-      if (!(toward_ ? cm < far_ : cm > near_)) return false;
+      if (!(toward_ ? detail::lessPositive(cm, far_) : detail::lessPositive(near_, cm))) return false;
       state_ = kInside;
       t0Us_ = tUs;
     }
-    if (toward_ ? cm < near_ : cm > far_) {
+    if (toward_ ? detail::lessPositive(cm, near_) : detail::lessPositive(far_, cm)) {
       state_ = kAfter;
       return true;
     }
     const float x = elapsedS(tUs, t0Us_);
-    const uint8_t k = cm < 21.0f ? 3 : (cm < 29.0f ? 2 : 1);
+    const uint8_t k = detail::lessPositive(cm, 21.0f) ? 3 : (detail::lessPositive(cm, 29.0f) ? 2 : 1);
     for (uint8_t i = 0; i < k; ++i) fit_.add(x, cm);
     if (n_ < 0xFF) ++n_;
     return false;
