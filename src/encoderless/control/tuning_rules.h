@@ -39,32 +39,24 @@ struct TuningConstants {
 };
 
 namespace detail {
-/// A row in the form the gains need: Kp/Ku, Ki/(Ku/Tu) = (Kp/Ku)/(Ti/Tu), Kd/(Ku*Tu) = (Kp/Ku)*(Td/Tu).
-struct TuningRow {
-  float kp, ki, kd;
-};
-constexpr TuningRow tuningRow(float kpPerKu, float tiPerTu, float tdPerTu) {
-  return TuningRow{kpPerKu, tiPerTu > 0.0f ? kpPerKu / tiPerTu : 0.0f, kpPerKu * tdPerTu};
-}
-
 /// The row of a rule; false (row untouched) for None or an unknown value. The table lives in
 /// flash on AVR (a switch would become a lookup table in RAM).
-ENCODERLESS_ALWAYS_INLINE inline bool loadTuningRow(TuningRule rule, TuningRow& row) {
+ENCODERLESS_ALWAYS_INLINE inline bool loadTuningRow(TuningRule rule, TuningConstants& row) {
   // Rows in enum order from ZieglerNicholsPid (1) to ZieglerNicholsP (9): Kp/Ku, Ti/Tu, Td/Tu.
-  static const TuningRow kRows[9]
+  static const TuningConstants kRows[9]
 #if defined(__AVR__)
       PROGMEM
 #endif
       = {
-          tuningRow(0.6f, 0.5f, 0.125f),                // ZieglerNicholsPid
-          tuningRow(1.0f / 1.7f, 0.5f, 0.125f),         // ThesisZieglerNichols
-          tuningRow(1.0f / 2.2f, 2.2f, 1.0f / 6.3f),    // TyreusLuybenPid
-          tuningRow(1.0f / 3.2f, 2.2f, 0.0f),           // TyreusLuybenPi
-          tuningRow(0.7f, 0.4f, 0.15f),                 // PessenIntegral
-          tuningRow(0.33f, 0.5f, 0.33f),                // SomeOvershoot
-          tuningRow(0.2f, 0.5f, 0.33f),                 // NoOvershoot
-          tuningRow(0.45f, 1.0f / 1.2f, 0.0f),          // ZieglerNicholsPi
-          tuningRow(0.5f, 0.0f, 0.0f),                  // ZieglerNicholsP
+          {0.6f, 0.5f, 0.125f},                // ZieglerNicholsPid
+          {1.0f / 1.7f, 0.5f, 0.125f},         // ThesisZieglerNichols
+          {1.0f / 2.2f, 2.2f, 1.0f / 6.3f},    // TyreusLuybenPid
+          {1.0f / 3.2f, 2.2f, 0.0f},           // TyreusLuybenPi
+          {0.7f, 0.4f, 0.15f},                 // PessenIntegral
+          {0.33f, 0.5f, 0.33f},                // SomeOvershoot
+          {0.2f, 0.5f, 0.33f},                 // NoOvershoot
+          {0.45f, 1.0f / 1.2f, 0.0f},          // ZieglerNicholsPi
+          {0.5f, 0.0f, 0.0f},                  // ZieglerNicholsP
       };
   const uint8_t i = uint8_t(uint8_t(rule) - 1u);
   if (i >= 9) return false;
@@ -77,15 +69,10 @@ ENCODERLESS_ALWAYS_INLINE inline bool loadTuningRow(TuningRule rule, TuningRow& 
 }
 }  // namespace detail
 
-/// The textbook row for a rule (all zero for None or an unknown value).
+/// The row for a rule (all zero for None or an unknown value).
 inline TuningConstants tuningConstants(TuningRule rule) {
   TuningConstants c = {0.0f, 0.0f, 0.0f};
-  detail::TuningRow row;
-  if (detail::loadTuningRow(rule, row)) {
-    c.kpPerKu = row.kp;
-    c.tiPerTu = row.ki > 0.0f ? row.kp / row.ki : 0.0f;
-    c.tdPerTu = row.kd / row.kp;
-  }
+  detail::loadTuningRow(rule, c);
   return c;
 }
 
@@ -104,12 +91,13 @@ inline FlashStr toString(TuningRule rule) {
 /// Non-positive or non-finite inputs give all-zero gains.
 inline PidGains gainsFor(TuningRule rule, float ultimateGain, float ultimatePeriodS) {
   PidGains g = {0.0f, 0.0f, 0.0f};
-  detail::TuningRow row;
-  if (!isPositiveFinite(ultimateGain) || !isPositiveFinite(ultimatePeriodS) || !detail::loadTuningRow(rule, row))
+  TuningConstants c;
+  if (!isPositiveFinite(ultimateGain) || !isPositiveFinite(ultimatePeriodS) || !detail::loadTuningRow(rule, c))
     return g;
-  g.kp = row.kp * ultimateGain;
-  g.ki = row.ki * (ultimateGain / ultimatePeriodS);
-  g.kd = row.kd * (ultimateGain * ultimatePeriodS);
+  g.kp = c.kpPerKu * ultimateGain;
+  const float ti = c.tiPerTu * ultimatePeriodS;
+  if (bitsOf(ti) != 0) g.ki = g.kp / ti;  // ti >= 0; 0: no integral term
+  g.kd = g.kp * c.tdPerTu * ultimatePeriodS;
   return g;
 }
 

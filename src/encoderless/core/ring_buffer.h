@@ -47,11 +47,14 @@ class RingBuffer {
   const T& newest() const { return (*this)[uint8_t(count_ - 1)]; }
 
  private:
-  // Index of the i-th element from the head, i <= N: head_ < N, so one subtraction wraps it (a
-  // % N is a division call on AVR unless N is a power of two).
+  // (head_ + i) % N without a division call on AVR (a % N is one unless N is a power of two):
+  // one subtraction for i <= N, more only for a caller's out-of-range index (e.g. newest() of an
+  // empty buffer), which then still lands inside the array, as % did.
   __attribute__((always_inline)) uint8_t slot(uint8_t i) const {
-    const uint16_t j = uint16_t(head_ + i);
-    return uint8_t(j >= N ? j - N : j);
+    uint16_t j = uint16_t(head_ + i);
+    if ((N & (N - 1)) == 0) return uint8_t(j & (N - 1));
+    while (j >= N) j = uint16_t(j - N);
+    return uint8_t(j);
   }
 
   T data_[N] = {};
