@@ -280,3 +280,29 @@ TEST_CASE("FoldBackGuard: a growing reading near the wall while approaching is f
   g.reset();
   CHECK(g.update(Status::Ok, 25.0f, WallMotion::StillOrUnknown) == Status::Ok);
 }
+
+TEST_CASE("SharpIr: the smallest and largest windows fill, then follow the reading") {
+  FakeAnalog adc;
+  adc.setRaw(rawFor(30.0f));
+  SharpIr<FakeAnalog, 1> one(adc);
+  SharpIr<FakeAnalog, 31> many(adc);
+  one.begin(0);
+  many.begin(0);
+  CHECK(one.update(53000));
+  CHECK(one.status() == Status::Ok);  // a window of one sample is full at once
+  uint32_t t = 53000;
+  for (int i = 0; i < 30; ++i) {
+    many.update(t);
+    CHECK(many.status() == Status::NoData);
+    CHECK(isnan(many.distanceCm()));
+    t += 10000;
+  }
+  many.update(t);
+  REQUIRE(many.status() == Status::Ok);
+  CHECK(many.distanceCm() == doctest::Approx(30.0f).epsilon(0.01));
+  CHECK(many.spreadRaw() == 0);
+  adc.setRaw(0);
+  for (int i = 0; i < 16; ++i) many.update(t += 10000);
+  CHECK(many.status() == Status::SensorAbsent);  // 16 of 31 at the rail: the median is there
+  CHECK(isnan(many.distanceCm()));
+}

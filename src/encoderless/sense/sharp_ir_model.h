@@ -44,9 +44,12 @@ constexpr float sharpCountsToVolts(uint16_t raw, uint16_t maxRaw, float referenc
 }  // namespace detail
 
 namespace detail {
-/// A range bound in cm as 8.8 fixed point (1/256 cm, 0..255.99 cm): a model is 12 bytes, not 16.
+/// A range bound in cm as 8.8 fixed point (1/256 cm, 1/256..255.7 cm): a model is 12 bytes, not
+/// 16. (The ends are left free for SharpIr's codes just outside the range.)
+constexpr uint16_t kSharpCmQMax = 0xFFB0u;
 ENCODERLESS_ALWAYS_INLINE constexpr uint16_t sharpCmQ(float cm) {
-  return cm <= 0.0f ? uint16_t(0) : cm >= 255.99f ? uint16_t(65535) : uint16_t(cm * 256.0f + 0.5f);
+  return cm < 1.0f / 256.0f ? uint16_t(1) : cm >= float(kSharpCmQMax) / 256.0f ? kSharpCmQMax
+                                                                                : uint16_t(cm * 256.0f + 0.5f);
 }
 /// SensorAbsent test on a raw count and its volts (see sharpLooksAbsent).
 ENCODERLESS_AVR_NOINLINE inline bool sharpAbsentAt(uint16_t raw, uint16_t maxRaw, float volts) {
@@ -64,7 +67,10 @@ inline bool sharpLooksAbsent(uint16_t raw, uint16_t maxRaw, float referenceVolts
 
 /// v = K/d + C with the range in which distances are trusted. Defaults: the thesis's constants
 /// and the datasheet's 10-80 cm. Fit your own sensor (sharp_ir_fit.h): units differ by ~10 %.
-/// The range is kept to 1/256 cm, within 0..255.99 cm.
+/// The range is kept to 1/256 cm, within 1/256..255.7 cm.
+template <typename Analog, uint8_t N>
+class SharpIr;
+
 class SharpIrModel {
  public:
   constexpr SharpIrModel(float kVoltCm = kSharpDefaultKVoltCm, float cVolts = kSharpDefaultCVolts,
@@ -101,11 +107,8 @@ class SharpIrModel {
       cm = NAN;
       return Status::InvalidArgument;
     }
-    const float u = volts - c_;
-    float d = k_ / u;
-    // v <= C (no finite distance gives it) and anything past 255 cm are out of range at once.
-    uint16_t q = 0xFFFFu;
-    if (u > 0.0f && d < 255.99f) q = uint16_t(d * 256.0f + 0.5f);
+    float d;
+    const uint16_t q = distanceQ(volts, d);
     Status s = Status::Ok;
     uint16_t bound = maxQ_;
     if (q > bound) s = Status::OutOfRange;
@@ -127,6 +130,17 @@ class SharpIrModel {
   }
 
  private:
+  template <typename Analog, uint8_t N>
+  friend class SharpIr;  // keeps its reading in the same 1/256 cm
+
+  /// d = K / (v - C), and d rounded to 1/256 cm (the range test), or 0xFFFF when v <= C (no finite
+  /// distance gives it) or past 255 cm.
+  ENCODERLESS_AVR_NOINLINE uint16_t distanceQ(float volts, float& d) const {
+    const float u = volts - c_;
+    d = k_ / u;
+    return u > 0.0f && d < 255.99f ? uint16_t(d * 256.0f + 0.5f) : uint16_t(0xFFFFu);
+  }
+
   float k_, c_;
   uint16_t minQ_, maxQ_;  // the range, 8.8 fixed-point cm
 };
