@@ -1070,25 +1070,31 @@ class SelfCalibration {
   };
 
   // Only what the accessors show before begin() starts with a value; the rest is set where its
-  // step starts (a constructor storing ~50 zeros is ~200 bytes of AVR code).
+  // step starts (a constructor storing ~50 zeros is ~200 bytes of AVR code). The most used members
+  // come first: AVR loads and stores reach 63 bytes past the object's address in one instruction,
+  // anything further costs pointer arithmetic at every use.
   RobotT& robot_;
-  SelfCalibrationConfig cfg_;
   CalibrationRecord* rec_ = nullptr;
+  uint32_t now_ = 0;
+  uint8_t phase_, side_;
+  CalibStep step_ = CalibStep::Idle;
   Status status_ = Status::NotStarted;
+  uint8_t probe_, run_, moving_, wallSeen_;
+  CalibStep failedStep_ = CalibStep::Idle, afterFace_;
   Status speedFail_;
-  CalibStep step_ = CalibStep::Idle, failedStep_ = CalibStep::Idle, afterFace_;
-  uint32_t startUs_ = 0, stepStartUs_ = 0, now_ = 0;
-  uint32_t phaseUs_, markUs_, settleUs_, tickUs_, dtUs_;
-  float wallHeading_ = 0.0f, scaleMeasuredDeg_ = NAN;
-  float target_, mark_, maxFwdRadS_;
+  uint8_t failMotor_ = 0xFF, scaleSightings_ = 0;
+  bool edgeFound_, irFresh_, irPending_, positioning_, firstToward_, retuned_;
+  uint16_t pulseUs_, edgePulseUs_, motorStartUs_;
+  uint16_t failPulseUs_ = 0;
+  uint32_t markUs_, phaseUs_, settleUs_, dtUs_;
+  float wallHeading_ = 0.0f, mark_, target_;
+  // from here on the rarely used ones
+  uint32_t stepStartUs_ = 0, startUs_ = 0, tickUs_;
+  float maxFwdRadS_, scaleMeasuredDeg_ = NAN;
 #if ENCODERLESS_WITH_THESIS_MODE
   float ema_, speedSum_;
 #endif
-  uint16_t failPulseUs_ = 0;
-  uint16_t pulseUs_, edgePulseUs_, motorStartUs_;
-  uint8_t failMotor_ = 0xFF, scaleSightings_ = 0;
-  uint8_t phase_, side_, moving_, wallSeen_, run_, probe_;
-  bool edgeFound_, irFresh_, irPending_, positioning_, firstToward_, retuned_;
+  SelfCalibrationConfig cfg_;
   Pid pid_;
   TuningResult tuning_;  ///< valid once step D has run
   // The working objects of the steps, one step at a time: each is made (assigned a fresh object)
