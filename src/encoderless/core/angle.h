@@ -25,8 +25,11 @@ __attribute__((noinline))
 inline float wrapDeg180(float deg) {
   if (magnitudeBits(deg) < 0x43340000UL) return deg;  // the bits of 180.0f
   float w = fmodf(deg, 360.0f);  // (-360, 360)
-  if (w > 180.0f) w -= 360.0f;
-  if (w <= -180.0f) w += 360.0f;
+  const uint32_t m = magnitudeBits(w);
+  if (m >= 0x43340000UL) {  // |w| >= 180: w > 180 or w <= -180 (w = +180 stays)
+    if (bitsOf(w) >> 31) w += 360.0f;
+    else if (m != 0x43340000UL) w -= 360.0f;
+  }
   return w;
 }
 
