@@ -54,8 +54,9 @@ ENCODERLESS_ALWAYS_INLINE constexpr uint16_t sharpCmQ(float cm) {
 /// SensorAbsent test on a raw count and its volts (see sharpLooksAbsent).
 ENCODERLESS_AVR_NOINLINE inline bool sharpAbsentAt(uint16_t raw, uint16_t maxRaw, float volts) {
   const uint16_t margin = uint16_t(maxRaw / 64u);
-  return raw <= margin || raw >= uint16_t(maxRaw - margin) || volts < kSharpAbsentBelowVolts ||
-         volts > kSharpAbsentAboveVolts;
+  // volts >= 0 here: its bits order like the value, so the two bounds are integer compares.
+  return raw <= margin || raw >= uint16_t(maxRaw - margin) || bitsOf(volts) < bitsOf(kSharpAbsentBelowVolts) ||
+         bitsOf(volts) > bitsOf(kSharpAbsentAboveVolts);
 }
 }  // namespace detail
 
@@ -138,7 +139,8 @@ class SharpIrModel {
   ENCODERLESS_AVR_NOINLINE uint16_t distanceQ(float volts, float& d) const {
     const float u = volts - c_;
     d = k_ / u;
-    return u > 0.0f && d < 255.99f ? uint16_t(d * 256.0f + 0.5f) : uint16_t(0xFFFFu);
+    // u > 0 and 0 <= d < 255.99 as integer tests on the bits (a negative d has the sign bit set).
+    return isPositiveFinite(u) && bitsOf(d) < bitsOf(255.99f) ? uint16_t(d * 256.0f + 0.5f) : uint16_t(0xFFFFu);
   }
 
   float k_, c_;
