@@ -23,6 +23,7 @@
 #define ENCODERLESS_CONTROL_RELAY_AUTOTUNER_H
 
 #include <math.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <string.h>
 
@@ -78,9 +79,8 @@ class RelayAutotuner {
     target_ = targetDeg;
     startUs_ = cycleStartUs_ = lastSampleUs_ = nowUs;
     flags_ = uint8_t((flags_ & kFundamental) | kRelayUp);  // kick: turn CCW first
-    cycle_ = amplitudes_ = 0;
-    periodSumUs_ = 0;
-    ampSum_ = omega_ = m0_ = m1_ = 0.0f;
+    // The run's counters and sums are the last members: one memset clears them.
+    memset(static_cast<void*>(&cycle_), 0, sizeof *this - offsetof(RelayAutotuner, cycle_));
     return status_;
   }
 
@@ -208,10 +208,11 @@ class RelayAutotuner {
   uint8_t cycles_, ignore_;
   Status status_;
   uint8_t flags_;
-  uint8_t cycle_, amplitudes_;
   uint32_t startUs_, cycleStartUs_, lastSampleUs_;
-  uint32_t periodSumUs_;   // periods of the measured cycles
   float target_;
+  // cleared by begin(), from here to the end
+  uint8_t cycle_, amplitudes_;
+  uint32_t periodSumUs_;   // periods of the measured cycles
   float ampSum_;           // amplitudes of the measured cycles, deg
   float omega_;            // 2 pi / the last cycle's period, rad/us
   float m0_, m1_;          // this cycle's Fourier moments (deg us), or its max and min error (deg)
