@@ -56,8 +56,9 @@ struct ApproachFit {
       const float e = y - (my + cxy / cxx * du);
       const float z = w * e * e / (1.0f + w / sw + w * du * du / cxx);
       sse += z;
-      worst = maxOf(worst, absOf(e));
-      if (z > 1.0f) outlier = true;
+      // z, worst >= 0: their bits order like their values (integer compares, no library calls).
+      if (magnitudeBits(e) > bitsOf(worst)) worst = absOf(e);
+      if (bitsOf(z) > bitsOf(1.0f)) outlier = true;
     }
     sw += w;
     const float q = w / sw;
