@@ -49,7 +49,7 @@ class LineFit {
 
   uint16_t count() const { return n_; }
   /// False with fewer than two points or all x equal (then slope() is 0).
-  bool valid() const { return cxx_ > 0.0f; }
+  bool valid() const { return bitsOf(cxx_) != 0; }  // cxx_ >= 0
   /// dy/dx; 0 when !valid().
   float slope() const { return slope_; }
   /// y at x = 0 (far outside the data when x carries a large offset; prefer predict()).
