@@ -98,7 +98,7 @@ class Pid {
   /// Error of the last accepted update (set-point units).
   float error() const { return error_; }
   /// kp times the last error (with the current kp).
-  float pTerm() const { return gains_.kp * error_; }
+  ENCODERLESS_ALWAYS_INLINE float pTerm() const { return gains_.kp * error_; }
   float iTerm() const { return integral_; }
   float dTerm() const { return dTerm_; }
   /// The last output was clamped by the PID's own limit.

@@ -126,11 +126,11 @@ class RelayAutotuner {
     if (status_ == Status::Busy) finish(Status::Aborted);
   }
   /// True once finished, and before begin().
-  bool isDone() const { return status_ != Status::Busy; }
+  ENCODERLESS_ALWAYS_INLINE bool isDone() const { return status_ != Status::Busy; }
   /// Busy, then Ok, NoOscillation (never switched back), Timeout, OutOfRange or Aborted.
-  Status status() const { return status_; }
+  ENCODERLESS_ALWAYS_INLINE Status status() const { return status_; }
   /// Full cycles seen so far (the ignored ones included).
-  uint8_t cycles() const { return cycle_; }
+  ENCODERLESS_ALWAYS_INLINE uint8_t cycles() const { return cycle_; }
 
   /// Ku (1/s), Tu (s) and the gains for a rule; zero gains unless status is Ok. amplitudeDeg is
   /// the amplitude a the Ku formula used (first harmonic, or half the peak-to-peak error).

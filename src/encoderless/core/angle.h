@@ -14,8 +14,8 @@ constexpr float kTwoPi = 6.28318530717959f;
 constexpr float kDegPerRad = 57.2957795130823f;
 constexpr float kRadPerDeg = 0.0174532925199433f;
 
-constexpr float degToRad(float deg) { return deg * kRadPerDeg; }
-constexpr float radToDeg(float rad) { return rad * kDegPerRad; }
+ENCODERLESS_ALWAYS_INLINE constexpr float degToRad(float deg) { return deg * kRadPerDeg; }
+ENCODERLESS_ALWAYS_INLINE constexpr float radToDeg(float rad) { return rad * kDegPerRad; }
 
 /// deg wrapped to (-180, 180]; +180 stays +180 and -180 becomes +180. |deg| < 180 (the usual
 /// case: a heading error or a change between two samples) is returned as it is, without fmodf.

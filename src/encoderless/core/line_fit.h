@@ -47,18 +47,18 @@ class LineFit {
     if (n_ < 0xFFFFu) ++n_;
   }
 
-  uint16_t count() const { return n_; }
+  ENCODERLESS_ALWAYS_INLINE uint16_t count() const { return n_; }
   /// False with fewer than two points or all x equal (then slope() is 0).
-  bool valid() const { return bitsOf(cxx_) != 0; }  // cxx_ >= 0
+  ENCODERLESS_ALWAYS_INLINE bool valid() const { return bitsOf(cxx_) != 0; }  // cxx_ >= 0
   /// dy/dx; 0 when !valid().
-  float slope() const { return slope_; }
+  ENCODERLESS_ALWAYS_INLINE float slope() const { return slope_; }
   /// y at x = 0 (far outside the data when x carries a large offset; prefer predict()).
   float intercept() const { return predict(0.0f); }
   /// Fitted y at x.
   float predict(float x) const { return y0_ + my_ + slope_ * ((x - x0_) - mx_); }
   /// Mean of the x and y values added so far.
-  float meanX() const { return x0_ + mx_; }
-  float meanY() const { return y0_ + my_; }
+  ENCODERLESS_ALWAYS_INLINE float meanX() const { return x0_ + mx_; }
+  ENCODERLESS_ALWAYS_INLINE float meanY() const { return y0_ + my_; }
   /// Root-mean-square of the vertical residuals (same unit as y, n in the denominator); 0 with
   /// fewer than three points.
   float residualRms() const { return n_ >= 3 ? sqrtf(sse_ / float(n_)) : 0.0f; }

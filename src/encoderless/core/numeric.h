@@ -41,7 +41,7 @@ ENCODERLESS_AVR_NOINLINE constexpr float minOf(float a, float b) { return b < a 
 ENCODERLESS_AVR_NOINLINE constexpr float maxOf(float a, float b) { return a < b ? b : a; }
 
 template <typename T>
-constexpr T absOf(T v) {
+ENCODERLESS_ALWAYS_INLINE constexpr T absOf(T v) {
   return v < T(0) ? -v : v;
 }
 
