@@ -45,10 +45,18 @@ class Pid {
   const PidGains& gains() const { return gains_; }
 
   /// |output| <= limit (output units). <= 0 or non-finite: no limit.
-  void setOutputLimit(float limit) { outLimit_ = positiveOrInf(limit); }
+  void setOutputLimit(float limit) {
+    outLimit_ = positiveOrInf(limit);
+    if (!(flags_ & kOwnILimit)) iLimit_ = outLimit_;
+  }
   float outputLimit() const { return isFiniteF(outLimit_) ? outLimit_ : 0.0f; }
   /// |integral term| <= limit (output units). <= 0 or non-finite: only the output limit bounds it.
-  void setIntegralLimit(float limit) { iLimit_ = positiveOrInf(limit); }
+  void setIntegralLimit(float limit) {
+    // iLimit_ always holds the cap in force, so a step needs no choice between the two limits.
+    const bool own = isPositiveFinite(limit);
+    iLimit_ = own ? limit : outLimit_;
+    flags_ = uint8_t(own ? flags_ | kOwnILimit : flags_ & ~kOwnILimit);
+  }
   /// Time constant (s, resolution 1 ms, at most 0.255 s) of the derivative's low-pass; 0 turns it off.
   void setDerivativeFilter(float timeConstantS) {
     const float t = timeConstantS * 1e3f + 0.5f;
@@ -60,7 +68,7 @@ class Pid {
   /// Forget everything: integrator 0, no derivative history (the next update has no D term).
   void reset() {
     integral_ = dTerm_ = error_ = 0.0f;
-    flags_ = uint8_t(flags_ & kValid);
+    flags_ = uint8_t(flags_ & (kValid | kOwnILimit));
   }
 
   /// Reset so that the next update outputs `currentOutput` (the integrator absorbs the
@@ -107,7 +115,7 @@ class Pid {
   bool lastInputValid() const { return (flags_ & kValid) != 0; }
 
  private:
-  enum : uint8_t { kHaveLast = 1, kBumpless = 2, kLimited = 4, kValid = 8 };
+  enum : uint8_t { kHaveLast = 1, kBumpless = 2, kLimited = 4, kValid = 8, kOwnILimit = 16 };
 
   ENCODERLESS_ALWAYS_INLINE static float positiveOrInf(float v) { return isPositiveFinite(v) ? v : INFINITY; }
   ENCODERLESS_ALWAYS_INLINE static bool gainOk(float v) { return bitsOf(v) < 0x7F800000UL || bitsOf(v) == 0x80000000UL; }  // >= 0 (or -0), finite
@@ -164,8 +172,7 @@ class Pid {
         if (!((externalSat || magnitudeBits(pd + grown) > limitBits) && magnitudeBits(grown) > magnitudeBits(i)))
           i = grown;
       }
-      const float cap = isFiniteF(iLimit_) ? iLimit_ : outLimit_;
-      if (magnitudeBits(i) > bitsOf(cap)) i = __builtin_copysignf(cap, i);
+      if (magnitudeBits(i) > bitsOf(iLimit_)) i = __builtin_copysignf(iLimit_, i);
       if (isFiniteF(i)) integral_ = i;
 
       f = uint8_t((f | kHaveLast) & ~(kBumpless | kLimited));
@@ -179,7 +186,7 @@ class Pid {
 
   PidGains gains_ = {0.0f, 0.0f, 0.0f};
   float outLimit_ = INFINITY;
-  float iLimit_ = INFINITY;
+  float iLimit_ = INFINITY;  // the integral's cap: its own limit, or else the output limit
   float integral_ = 0.0f;
   float dTerm_ = 0.0f;
   float error_ = 0.0f;
