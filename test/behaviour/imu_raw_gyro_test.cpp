@@ -305,3 +305,23 @@ TEST_CASE("the zero-velocity update follows a drifting bias, and ignores a robot
   r.run(20.0, [](double) { return 5.0; });
   CHECK(std::fabs(r.imu.biasDps() - before) < 0.01);
 }
+
+TEST_CASE("the zero-velocity update ignores the first 0.5 s of every stop, whatever the previous one left") {
+  Mpu6050Params p;
+  p.biasDps[2] = 1.0;
+  Rig r(p);
+  r.loopUs = 5000;
+  REQUIRE(r.imu.begin(r.now) == Status::Ok);
+  r.rest(0.2);
+  REQUIRE(r.calibrate() == Status::Ok);
+  r.imu.setStationary(true);
+  r.rest(0.75);  // the settle block and half a block
+  CHECK(r.imu.zeroRateUpdates() == 0);
+  r.imu.setStationary(false);
+  r.run(1.0, [](double) { return 30.0; });
+  r.imu.setStationary(true);  // still coasting slowly: these must not be used
+  r.run(0.9, [](double) { return 0.3; });
+  CHECK(r.imu.zeroRateUpdates() == 0);
+  r.rest(0.2);
+  CHECK(r.imu.zeroRateUpdates() == 1);  // settle 0.5 s, then the first block
+}

@@ -141,8 +141,9 @@ class Mpu6050 {
   Status update(uint32_t nowUs) {
     now_ = nowUs;
     const Status s = step();
-    // A calibration also times out while the chip is down (no samples reach it).
-    if (cal_.running()) cal_.poll(nowUs);
+    // A calibration also times out while the chip is down (no samples reach it); its part-filled
+    // block is then not the zero-rate update's.
+    if (cal_.running() && cal_.poll(nowUs) != Status::Busy) block_.clear();
     if (calPending_ && cal_.status() == Status::Ok) applyCalibration();
     return s;
   }
@@ -180,7 +181,10 @@ class Mpu6050 {
   /// in DMP mode, never settled) or Aborted; NotStarted before the first calibrateAtRest().
   Status calibrationStatus() const { return cal_.status(); }
   bool isCalibrating() const { return cal_.running(); }
-  void abortCalibration() { cal_.abort(); }
+  void abortCalibration() {
+    cal_.abort();
+    block_.clear();
+  }
   /// Bias removed from the rate, deg/s (in DMP mode: the DMP's residual drift).
   float biasDps() const { return yaw_.biasDps(); }
   /// Sets the bias (deg/s), e.g. one stored from an earlier calibration.
@@ -191,7 +195,11 @@ class Mpu6050 {
 
   /// The caller's word that the motors are stopped: while true and the rate is quiet, the bias
   /// follows the gyro slowly (zero-velocity update, settings kZupt*). Blocks on nothing.
-  void setStationary(bool stationary) { zupt_.setStationary(stationary); }
+  void setStationary(bool stationary) {
+    // A new stop starts with an empty block: the settle block then lasts its full 0.5 s of coasting.
+    if (stationary && !zupt_.stationary() && !cal_.running()) block_.clear();
+    zupt_.setStationary(stationary);
+  }
   bool stationary() const { return zupt_.stationary(); }
   /// Zero-velocity updates applied so far (blocks of quiet rate while stationary).
   uint32_t zeroRateUpdates() const { return zupt_.updates(); }
