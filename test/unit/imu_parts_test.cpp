@@ -50,6 +50,12 @@ TEST_CASE("YawIntegrator: bias, scale, rate of the last increment, gap fill") {
   y.reset(7.0f);
   CHECK(y.yawDeg() == doctest::Approx(7.0f));
   CHECK(y.rateDps() == 0.0f);
+  y.addRate(12.0f, 1.0f);
+  y.reset();
+  CHECK(y.yawDeg() == 0.0f);
+  CHECK(y.rateDps() == 0.0f);
+  CHECK(y.biasDps() == 2.0f);  // bias and scale survive a reset
+  CHECK(y.scale() == 0.5f);
 }
 
 TEST_CASE("YawIntegrator: tiny increments are not lost after many turns") {

@@ -286,7 +286,7 @@ class Mpu6050 {
     backoff_ = needReinit_ = fifoSuspect_ = false;
     fresh_ = true;
     consecutiveFailures_ = 0;
-    yaw_.reset(0.0f);
+    yaw_.reset();
     axisA_ = axisB_ = 0;
     uint8_t id = 0;
     const Status s = bus_.read(addr_, mpu6050::kWhoAmI, &id, 1);

@@ -28,8 +28,8 @@ struct RateBlock {
     const int32_t d = int32_t(x) - ref;
     sum += d;
     const uint16_t a = uint16_t(d < 0 ? -d : d);  // |d| <= 65535
-    const uint32_t s = sumSq + uint32_t(a) * a;
-    sumSq = s < sumSq ? 0xFFFFFFFFu : s;
+    const uint32_t sq = uint32_t(a) * a;
+    sumSq = sumSq > 0xFFFFFFFFu - sq ? 0xFFFFFFFFu : sumSq + sq;
     ++n;
   }
   /// Mean rate (deg/s) and population variance ((deg/s)^2; may come out a rounding error below 0)

@@ -15,10 +15,15 @@ namespace encoderless {
 class YawIntegrator {
  public:
   /// Sets the yaw (deg, any value) and forgets the rate. Blocks on nothing.
-  void reset(float yawDeg = 0.0f) {
+  void reset(float yawDeg) {
     setYawDeg(yawDeg);
     lastDeg_ = 0.0f;
     lastS_ = 0.0f;
+  }
+  /// Yaw 0 and no rate (stores only: no float conversion).
+  void reset() {
+    whole_ = 0;
+    frac_ = lastDeg_ = lastS_ = 0.0f;
   }
 
   /// Sets the yaw (deg) and keeps the rate, bias and scale.

@@ -40,7 +40,7 @@ class ZeroRateUpdate {
     }
     const float d = meanDps - biasDps;
     if (fabsf(d) >= kZuptQuietDps || varDps >= kZuptMaxStdDps * kZuptMaxStdDps) {
-      if (rejected_ < 0xFFFF) ++rejected_;
+      ++rejected_;
       return false;
     }
     ++updates_;
@@ -48,7 +48,7 @@ class ZeroRateUpdate {
     return true;
   }
 
-  /// Blocks used / rejected (saturates at 65535) so far.
+  /// Blocks used / rejected (modulo 65536) so far.
   uint32_t updates() const { return updates_; }
   uint32_t rejected() const { return rejected_; }
 
