@@ -32,11 +32,8 @@ class ServoPin {
   constexpr explicit ServoPin(uint8_t pin, uint16_t minUs = 544, uint16_t maxUs = 2400)
       : storage_{}, pin_(pin), minUs_(minUs), maxUs_(maxUs) {}
 
-  /// Starts (attaching if needed) or keeps pulsing at pulseUs (µs). Blocks on nothing. Writing the
-  /// width already being sent does nothing (the control loop repeats widths; a Servo library write
-  /// converts to timer ticks and blocks interrupts).
+  /// Starts (attaching if needed) or keeps pulsing at pulseUs (µs). Blocks on nothing.
   void writeMicroseconds(uint16_t pulseUs) {
-    if (active_ && pulseUs == pulseUs_) return;
     if (!active_) {
       servo().attach(pin_, minUs_, maxUs_);
       active_ = true;
