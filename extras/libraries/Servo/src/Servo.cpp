@@ -47,8 +47,14 @@
 namespace {
 
 // Timer ticks for a time in microseconds at prescaler 8 (2 ticks per us at 16 MHz).
+// At a whole number of MHz divisible by 8 (16 MHz: 2 ticks per us) that is one 16-bit multiply;
+// the general 32-bit form divides on every writeMicroseconds() (~600 cycles, 7 % of a control step).
 inline uint16_t usToTicks(uint16_t us) {
+#if F_CPU % 8000000UL == 0
+  return uint16_t(us * uint16_t(F_CPU / 8000000UL));
+#else
   return uint16_t(uint32_t(us) * (F_CPU / 100000UL) / 80UL);
+#endif
 }
 inline uint16_t ticksToUs(uint16_t ticks) {
   return uint16_t((uint32_t(ticks) * 80UL + (F_CPU / 200000UL)) / (F_CPU / 100000UL));
