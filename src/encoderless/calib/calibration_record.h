@@ -198,11 +198,7 @@ inline CalibrationRecord CalibrationRecord::defaults() {
           {0, 0},  // reserved
       };
   CalibrationRecord r;
-#if defined(__AVR__)
-  memcpy_P(&r, &kDefaults, sizeof r);
-#else
-  r = kDefaults;
-#endif
+  copyFromFlash(r, kDefaults);
   return r;
 }
 
@@ -239,11 +235,7 @@ inline uint8_t CalibrationRecord::problemIndex() const {
   static_assert(kCalibrationRecordSize <= 255, "FieldRange offsets are one byte");
   for (uint8_t k = 0; k < sizeof kRanges / sizeof kRanges[0]; ++k) {
     detail::FieldRange c;
-#if defined(__AVR__)
-    memcpy_P(&c, &kRanges[k], sizeof c);
-#else
-    c = kRanges[k];
-#endif
+    copyFromFlash(c, kRanges[k]);
     float v;
     memcpy(&v, reinterpret_cast<const uint8_t*>(this) + c.offset, sizeof v);
     if (!detail::finiteIn(v, c.lo, c.hi)) return c.name;

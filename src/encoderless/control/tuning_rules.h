@@ -60,11 +60,7 @@ ENCODERLESS_ALWAYS_INLINE inline bool loadTuningRow(TuningRule rule, TuningConst
       };
   const uint8_t i = uint8_t(uint8_t(rule) - 1u);
   if (i >= 9) return false;
-#if defined(__AVR__)
-  memcpy_P(&row, &kRows[i], sizeof row);
-#else
-  row = kRows[i];
-#endif
+  copyFromFlash(row, kRows[i]);
   return true;
 }
 }  // namespace detail

@@ -43,6 +43,17 @@ inline FlashStr packedFlashString(FlashStr packed, uint8_t i) {
   return detail::flashByte(p) != 0 ? reinterpret_cast<FlashStr>(p) : nullptr;
 }
 
+/// A copy of an object kept in flash (a PROGMEM table row on AVR; a plain copy on the host, where
+/// such tables are ordinary constants).
+template <typename T>
+inline void copyFromFlash(T& out, const T& inFlash) {
+#if defined(__AVR__)
+  memcpy_P(&out, &inFlash, sizeof out);
+#else
+  out = inFlash;
+#endif
+}
+
 }  // namespace encoderless
 
 #endif  // ENCODERLESS_CORE_FLASH_STRING_H

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "arduino_sim.h"
+#include "models_off.h"
 #include "bare_board.h"
 #include "fakes/fake_i2c_bus.h"
 // The Arduino headers last: their AVR-style macros (min, max, abs...) stay defined from here on.
@@ -32,16 +33,6 @@ struct Regs : encoderless::fakes::I2cDeviceModel {
   uint8_t readByte() override { return ptr == 0x74 ? counter++ : r[ptr++]; }
 };
 
-// The Arduino calls' own costs, without the compute and servo-pulse models (their own tests are
-// in compute_model_test.cpp); restores them at the end of the test.
-struct ModelsOff {
-  arduino_sim::Costs saved = arduino_sim::costs();
-  ModelsOff() {
-    arduino_sim::costs().compute = false;
-    arduino_sim::costs().servoPulse = false;
-  }
-  ~ModelsOff() { arduino_sim::costs() = saved; }
-};
 
 std::string printed(BareBoard& b) {
   std::string s = b.serialOutput();

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "arduino_sim.h"
+#include "models_off.h"
 #include "bare_board.h"
 #include "fakes/fake_i2c_bus.h"
 // Everything the sketches include, at global scope, before the sketches.
@@ -46,16 +47,6 @@ size_t count(const std::string& s, const std::string& what) {
 }
 }  // namespace
 
-// These tests pin the sketches' timing from the Arduino calls' own costs: without the compute and
-// servo-pulse models (compute_model_test.cpp tests those).
-struct ModelsOff {
-  arduino_sim::Costs saved = arduino_sim::costs();
-  ModelsOff() {
-    arduino_sim::costs().compute = false;
-    arduino_sim::costs().servoPulse = false;
-  }
-  ~ModelsOff() { arduino_sim::costs() = saved; }
-};
 
 TEST_CASE("HelloEncoderless prints the library version once a second") {
   BareBoard b;
