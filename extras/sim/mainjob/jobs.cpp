@@ -27,6 +27,29 @@ bool Summary::write(const std::string& file) const {
   return fclose(f) == 0;
 }
 
+bool Summary::read(const std::string& file) {
+  FILE* f = fopen(file.c_str(), "r");
+  if (!f) return false;
+  char line[256];
+  while (fgets(line, sizeof line, f)) {
+    char* comma = strchr(line, ',');
+    if (!comma || strncmp(line, "metric,", 7) == 0) continue;
+    *comma = 0;
+    add(line, strtod(comma + 1, nullptr));
+  }
+  return fclose(f) == 0;
+}
+
+int tableJob(const JobOptions& o) {
+  Summary s;
+  if (!s.read(o.tableFile)) {
+    fprintf(stderr, "main_job: cannot read %s\n", o.tableFile.c_str());
+    return 1;
+  }
+  printTable(s, o.thesisMode ? "thesis, median over seeds" : "default, median over seeds");
+  return 0;
+}
+
 void printTable(const Summary& s, const char* mode) {
   struct Row {
     const char* metric;
@@ -87,6 +110,7 @@ JobOptions parseJobOptions(int argc, char** argv, const char* usage) {
     else if (a == "--population") o.population = atoi(value().c_str());
     else if (a == "--jobs") o.jobs = atoi(value().c_str());
     else if (a == "--member") o.member = atoi(value().c_str());
+    else if (a == "--table") o.tableFile = value();
     else {
       fprintf(stderr, "%s", usage);
       exit(a == "--help" ? 0 : 64);

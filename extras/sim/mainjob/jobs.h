@@ -25,6 +25,7 @@ struct JobOptions {
   int population = 0;          ///< > 0: calibrate this many randomised robots
   int jobs = 2;                ///< robots calibrated at once (processes)
   int member = -1;
+  std::string tableFile;       ///< --table: print the metric table of this summary.csv and stop
   bool thesisMode = false;     ///< the linked SelfCalibrate was built with SELFCALIBRATE_THESIS=1             ///< >= 0: run only this robot of the population, showing its Serial
 };
 
@@ -34,6 +35,8 @@ class Summary {
   void add(const std::string& metric, double value) { rows_.push_back({metric, value}); }
   double get(const std::string& metric, double missing) const;
   bool write(const std::string& file) const;
+  /// Rows from a file write() made (appended); false if it cannot be read.
+  bool read(const std::string& file);
   const std::vector<std::pair<std::string, double>>& rows() const { return rows_; }
 
  private:
@@ -44,6 +47,8 @@ class Summary {
 void printTable(const Summary& s, const char* mode);
 
 int selfCalibrationJob(const JobOptions& o);
+/// Prints the table of o.tableFile (a summary.csv, e.g. the medians over seeds extras/sim/run writes).
+int tableJob(const JobOptions& o);
 int populationJob(const JobOptions& o);
 int irFitJob(const JobOptions& o);
 int openLoopJob(const JobOptions& o);
