@@ -46,7 +46,7 @@ struct ServoCommand {
 class ServoMap {
  public:
   /// An empty (invalid) map; toPulse() then always says stop.
-  constexpr ServoMap() : positive_{0, 0, 0}, negative_{0, 0, 0}, stopPulseUs_(1500) {}
+  constexpr ServoMap() : positive_{0, 0, 0}, negative_{0, 0, 0}, usPerRadS_{0.0f, 0.0f}, stopPulseUs_(1500) {}
 
   /// Build from the two directions (positive: the one whose topRateRadS > 0). The stop pulse is
   /// the middle of the dead band between the two zero pulses. Returns InvalidArgument (and leaves
@@ -62,6 +62,8 @@ class ServoMap {
       return Status::InvalidArgument;
     positive_ = positive;
     negative_ = negative;
+    usPerRadS_[0] = sp / positive.topRateRadS;
+    usPerRadS_[1] = sn / negative.topRateRadS;
     stopPulseUs_ = uint16_t(0.5f * (positive.zeroPulseUs + negative.zeroPulseUs) + 0.5f);
     return Status::Ok;
   }
@@ -101,13 +103,13 @@ class ServoMap {
   ServoCommand toPulse(float omegaRadS) const {
     ServoCommand c = {stopPulseUs_, true, false};
     if (!valid() || !isFiniteF(omegaRadS) || orderedLess(absOf(omegaRadS), kServoStopRateRadS)) return c;
-    const ServoDirection& d = floatBits(omegaRadS) > 0 ? positive_ : negative_;
-    float f = omegaRadS / d.topRateRadS;  // > 0
-    if (orderedLess(1.0f, f)) {
-      f = 1.0f;
+    const uint8_t i = floatBits(omegaRadS) > 0 ? 0 : 1;
+    const ServoDirection& d = i == 0 ? positive_ : negative_;
+    if (orderedLess(absOf(d.topRateRadS), absOf(omegaRadS))) {
+      omegaRadS = d.topRateRadS;
       c.saturated = true;
     }
-    c.pulseUs = uint16_t(d.zeroPulseUs + f * (d.topPulseUs - d.zeroPulseUs) + 0.5f);  // pulses are > 0
+    c.pulseUs = uint16_t(d.zeroPulseUs + omegaRadS * usPerRadS_[i] + 0.5f);  // pulses are > 0
     c.stop = false;
     return c;
   }
@@ -135,6 +137,9 @@ class ServoMap {
  private:
   ServoDirection positive_;
   ServoDirection negative_;
+  // µs of pulse per rad/s along each line ([0] positive, [1] negative), kept by set(): toPulse()
+  // runs twice every control step, and a multiply there is ~450 cycles cheaper than a division.
+  float usPerRadS_[2];
   uint16_t stopPulseUs_;
 };
 
