@@ -43,7 +43,7 @@ struct Costs {
   // (extras/firmware, Mega, simavr cycle counts), function timings from --profile-symbol on
   // Mpu6050::update and Servo::writeMicroseconds. `extras/sim/arduino/measure-compute` measures
   // them again (the AVR code gets faster; update the figures below with what it prints).
-  // Measured on the library of commit 68fcd7d (Mega, SelfCalibrate, seed 1, medians, from the profile
+  // Measured on the library of commit 906dfeb (Mega, SelfCalibrate, seed 1, medians, from the profile
   // extras/tools/bench leaves); at 9ebdd1e they were 72, 501, 398, 99 and 43 µs, at 164677e,
   // before the AVR speed-ups, 104, 1052, 524, 142 and 43 µs.
   /// On unless the environment has EL_SIM_COMPUTE=0 when the Costs are made (run() with
@@ -56,7 +56,7 @@ struct Costs {
   /// another one) while a control loop runs, i.e. the previous step's writes are at most
   /// controlLoopGapUs old: the control law, mixing and servo map after the sensor reads (end of
   /// the last Mpu6050::update() to the first servo write in steps C..E).
-  uint32_t computeControlStepUs = 462;
+  uint32_t computeControlStepUs = 426;
   /// The same for a command after a pause (no writes for more than controlLoopGapUs: an open-loop
   /// pulse step, a stop): the dead-zone step B's pulse steps.
   uint32_t computeCommandUs = 392;
@@ -65,7 +65,7 @@ struct Costs {
   uint32_t controlLoopGapUs = 25000;
   /// Before each further servo write of the same step: the other side's mixing and servo map
   /// (start-to-start spacing of the writes, minus one write call).
-  uint32_t computeServoSideUs = 86;
+  uint32_t computeServoSideUs = 51;
   /// Each Servo::writeMicroseconds() call itself (the project's AVR Servo library: ~50 cycles
   /// since its microseconds-to-ticks conversion is a multiply; 680 with the 32-bit divide).
   uint32_t computeServoCallUs = 3;
