@@ -46,6 +46,25 @@ check wallbounce_leg_bend_cm_per_m 2 le
 for f in squares.svg circles.svg wallbounce.svg path_square_40.csv; do
   [ -s "$O/$f" ] && echo "RESULT PASS mainjob:file:$f" || echo "RESULT FAIL mainjob:file:$f missing"
 done
+# extras/sim/run --seeds: medians over runs (odd and even counts, a metric one run lacks) and the
+# table of a summary file
+M="$O/medians"
+mkdir -p "$M"
+printf 'metric,value\nx,1\ny,5\n' >"$M/a.csv"
+printf 'metric,value\nx,3\ny,7\n' >"$M/b.csv"
+printf 'metric,value\nx,2\ncalibration_time_s,41.5\n' >"$M/c.csv"
+"$EL_ROOT/extras/sim/mainjob/median-summaries" "$M" "$M/a.csv" "$M/b.csv" "$M/c.csv"
+got="$(tr '\n' ' ' <"$M/summary.csv")" ranges="$(grep '^x,' "$M/seeds.csv")"
+if [ "$got" = "metric,value calibration_time_s,41.5 x,2 y,6 " ] && [ "$ranges" = "x,2,1,3,3" ]; then
+  echo "RESULT PASS mainjob:median-summaries"
+else
+  echo "RESULT FAIL mainjob:median-summaries: summary '$got', x row '$ranges' (expected x,2 y,6 and x,2,1,3,3)"
+fi
+if "$B/main_job" --table "$M/summary.csv" --out "$M" 2>&1 | grep -Eq '^self-calibration time \(s\) +41\.50 '; then
+  echo "RESULT PASS mainjob:table-of-summary"
+else
+  echo "RESULT FAIL mainjob:table-of-summary: main_job --table did not print the calibration time 41.50"
+fi
 # a small population: every robot calibrates or fails with a reason, nothing hangs
 if "$B/main_job" --robot "$R" --seed 5 --out "$O/population" --population 10 --jobs "$EL_JOBS" >"$O/population.log" 2>&1; then
   echo "RESULT PASS mainjob:population-10 ($(grep 'robots calibrated' "$O/population.log"))"
