@@ -76,6 +76,22 @@ ENCODERLESS_ALWAYS_INLINE inline bool isPositiveFinite(float v) { return bitsOf(
 /// isnan() and isinf() are two library calls. Not inlined there: one call is smaller than the test.
 ENCODERLESS_AVR_NOINLINE inline bool isFiniteF(float v) { return magnitudeBits(v) < 0x7F800000UL; }
 
+/// The bits of f read as a signed integer. For two non-NaN floats of which at least one is >= +0
+/// these integers are in the same order as the values (a negative value reads as a negative
+/// integer), so comparisons of magnitudes, rates and times need no float library call.
+ENCODERLESS_ALWAYS_INLINE inline int32_t floatBits(float f) {
+  int32_t b;
+  memcpy(&b, &f, sizeof b);
+  return b;
+}
+
+/// a < b, for a or b >= +0 (not -0) and neither NaN.
+ENCODERLESS_ALWAYS_INLINE inline bool orderedLess(float a, float b) { return floatBits(a) < floatBits(b); }
+
+/// The larger / smaller of two values of which one is >= +0 (neither NaN).
+ENCODERLESS_ALWAYS_INLINE inline float orderedMax(float a, float b) { return orderedLess(a, b) ? b : a; }
+ENCODERLESS_ALWAYS_INLINE inline float orderedMin(float a, float b) { return orderedLess(b, a) ? b : a; }
+
 /// Linear interpolation from a (t = 0) to b (t = 1).
 constexpr float lerp(float a, float b, float t) { return a + (b - a) * t; }
 

@@ -161,7 +161,7 @@ class MotionPlanner {
       const float togo = st_.currentTarget - yawDeg;
       const float err = absOf(togo), rate = absOf(st_.rateDps);
       // One timer: settling (near the goal) and stalling (far from it) never count at once.
-      // (Magnitudes and times: compared as integers, see motor/float_order.h.)
+      // (Magnitudes and times: compared as integers, see orderedLess in core/numeric.h.)
       const bool settling = orderedLess(err, cfg_.turnToleranceDeg) && orderedLess(rate, cfg_.turnRateToleranceDps);
       const bool stalling = orderedLess(cfg_.stallErrorDeg, err) && orderedLess(rate, cfg_.stallRateDps);
       if (!(settling || stalling) || settling != st_.holdSettle) st_.holdS = 0.0f;

@@ -9,7 +9,6 @@
 
 #include "../core/numeric.h"
 #include "../core/status.h"
-#include "../motor/float_order.h"
 
 namespace encoderless {
 
@@ -24,7 +23,7 @@ class SpeedModel {
   /// forward (backward = false) or backward. Points are kept sorted by command. Returns
   /// InvalidArgument for non-positive or non-finite values, QueueFull when kMaxPoints are held.
   Status addPoint(bool backward, float commandRadS, float speedCmS) {
-    if (!positiveFinite(commandRadS) || !positiveFinite(speedCmS)) return Status::InvalidArgument;
+    if (!isPositiveFinite(commandRadS) || !isPositiveFinite(speedCmS)) return Status::InvalidArgument;
     const uint8_t d = backward ? 1 : 0;
     if (count_[d] >= kMaxPoints) return Status::QueueFull;
     float* const first = cmd_[d];

@@ -68,7 +68,7 @@ inline MixResult mixRates(const ServoMap& left, const ServoMap& right, float for
   // y + s*c: the wheel that c drives down keeps above its low limit, the other below its high one.
   // One division, and only when the command is cut.
   const float a = absOf(c);
-  // (Magnitudes: compared as integers, see float_order.h.)
+  // (Magnitudes: compared as integers, see orderedLess in core/numeric.h.)
   const float room = floatBits(c) > 0 ? orderedMin(y - ln, rp - y) : orderedMin(lp - y, y - rn);
   if (orderedLess(room, a)) {
     m.speedScale = orderedMax(room, 0.0f) / a;  // room < 0 cannot happen with y inside; guards rounding

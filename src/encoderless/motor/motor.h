@@ -1,8 +1,7 @@
-// Everything in motor/: servo maps, the sweep fit, the two-motor mixer, integer float ordering.
+// Everything in motor/: servo maps, the sweep fit, the two-motor mixer.
 #ifndef ENCODERLESS_MOTOR_MOTOR_H
 #define ENCODERLESS_MOTOR_MOTOR_H
 
-#include "float_order.h"
 #include "mixer.h"
 #include "servo_map.h"
 #include "sweep_fit.h"

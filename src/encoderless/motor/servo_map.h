@@ -11,7 +11,6 @@
 
 #include "../core/numeric.h"
 #include "../core/status.h"
-#include "float_order.h"
 
 namespace encoderless {
 
