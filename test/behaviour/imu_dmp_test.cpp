@@ -4,19 +4,16 @@
 // divider, yaw/pitch/roll, the start-up transient with calibrateAtRest(), and FIFO faults.
 #include "doctest_el.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
 
-#include "encoderless/imu/mpu6050.h"
-#include "fakes/fake_i2c_bus.h"
-#include "models/mpu6050_model.h"
+#include "imu_rig.h"
 
 using encoderless::DmpFirmware;
-using encoderless::Mpu6050;
 using encoderless::Status;
 using encoderless::fakes::FakeI2cBus;
-using sim::Mpu6050Model;
 using sim::Mpu6050Params;
 
 namespace {
@@ -32,7 +29,6 @@ std::vector<uint8_t> syntheticImage(size_t n, uint32_t seed) {
 struct RecordingBus {
   explicit RecordingBus(FakeI2cBus& b) : bus(b) {}
   Status read(uint8_t a, uint8_t reg, uint8_t* buf, uint8_t len) {
-    ++transfers;
     const Status s = bus.read(a, reg, buf, len);
     if (s == Status::Ok && reg == 0x6F && corruptReads > 0) {
       --corruptReads;
@@ -41,7 +37,6 @@ struct RecordingBus {
     return s;
   }
   Status write(uint8_t a, uint8_t reg, const uint8_t* buf, uint8_t len) {
-    ++transfers;
     if (reg == 0x6D && len >= 2) memAddr = uint16_t(buf[0] << 8 | buf[1]);
     if (reg == 0x6F) {
       maxChunk = std::max<int>(maxChunk, len);
@@ -53,57 +48,25 @@ struct RecordingBus {
   FakeI2cBus& bus;
   uint16_t memAddr = 0;
   int maxChunk = 0, bankCrossings = 0, chunks = 0, corruptReads = 0;
-  long transfers = 0;
 };
 
-struct Rig {
-  explicit Rig(const Mpu6050Params& p = quietParams()) : chip(p), bus(fake), imu(bus, p.address) {
-    fake.attach(p.address, &chip);
-  }
-  static Mpu6050Params quietParams() {
-    Mpu6050Params p;
-    p.dmpTransient = false;
-    p.dmpResidualDpm = 0.0;
-    return p;
-  }
-  void run(double seconds, double rz, double rx = 0.0) {
-    const long steps = long(seconds * 1000.0 + 0.5);
-    for (long i = 0; i < steps; ++i) {
-      chip.setTrueRatesDps(rx, 0, rz);
-      chip.advanceUs(1000);
-      now += 1000;
-      if (updating && now - lastUpdate >= loopUs) {
-        lastUpdate = now;
-        const long t0 = bus.transfers;
-        last = imu.update(now);
-        maxTransfersPerUpdate = std::max(maxTransfersPerUpdate, bus.transfers - t0);
-        if (last == Status::FifoOverflow) ++overflowReturns;
-      }
-    }
-  }
-  void rest(double s) { run(s, 0.0); }
+// The shared rig seen through RecordingBus, a 100 Hz loop, a chip without the DMP's start-up
+// transient unless a test asks for it.
+sim::Mpu6050Params quietParams() {
+  Mpu6050Params p;
+  p.dmpTransient = false;
+  p.dmpResidualDpm = 0.0;
+  return p;
+}
+struct Rig : imu_rig::ImuRig<RecordingBus> {
+  explicit Rig(const Mpu6050Params& p = quietParams()) : ImuRig(p, 500000u, 10000u) {}
   // Loads the image and runs until the DMP delivers; returns the seconds it took.
   double load(const std::vector<uint8_t>& image, DmpFirmware fw) {
     REQUIRE(imu.beginDmp(now, image.data(), uint16_t(image.size()), fw) == Status::Busy);
-    const uint32_t t0 = now;
+    const uint32_t start = now;
     for (int i = 0; i < 1000 && !imu.isReady() && last != Status::VerifyFailed; ++i) rest(0.01);
-    return (now - t0) * 1e-6;
+    return (now - start) * 1e-6;
   }
-  void mark() {
-    y0 = imu.yawDeg();
-    t0 = chip.trueYawDeg();
-  }
-  double yawError() const { return (imu.yawDeg() - y0) - (chip.trueYawDeg() - t0); }
-
-  FakeI2cBus fake;
-  Mpu6050Model chip;
-  RecordingBus bus;
-  Mpu6050<RecordingBus> imu;
-  uint32_t now = 500000, lastUpdate = 500000, loopUs = 10000;
-  bool updating = true;
-  Status last = Status::Ok;
-  long maxTransfersPerUpdate = 0, overflowReturns = 0;
-  double y0 = 0, t0 = 0;
 };
 
 }  // namespace

@@ -5,69 +5,16 @@
 #include "doctest_el.h"
 
 #include <cmath>
-#include <functional>
 
-#include "encoderless/imu/mpu6050.h"
-#include "fakes/fake_i2c_bus.h"
-#include "models/mpu6050_model.h"
+#include "imu_rig.h"
 
 using encoderless::Mpu6050;
 using encoderless::Status;
 using encoderless::fakes::FakeI2cBus;
-using sim::Mpu6050Model;
 using sim::Mpu6050Params;
 
 namespace {
-
-struct Rig {
-  explicit Rig(const Mpu6050Params& p = Mpu6050Params(), uint32_t startUs = 1000000u)
-      : chip(p), imu(bus, p.address), now(startUs), lastUpdate(startUs) {
-    bus.attach(p.address, &chip);
-  }
-  void run(double seconds, double rateDps) {
-    const long steps = long(seconds * 1000.0 + 0.5);
-    for (long i = 0; i < steps; ++i) {
-      chip.setTrueRatesDps(0, 0, rateDps);
-      chip.advanceUs(1000);
-      now += 1000;
-      if (updating && now - lastUpdate >= loopUs) {
-        lastUpdate = now;
-        const Status s = imu.update(now);
-        ++updates;
-        if (s == Status::FifoOverflow) ++overflowReturns;
-        if (s == Status::DeviceReset) ++resetReturns;
-        if (s == Status::BusNack || s == Status::BusTimeout) ++busReturns;
-        last = s;
-      }
-    }
-  }
-  void rest(double seconds) { run(seconds, 0.0); }
-  // begin, settle, calibrate: a driver that is running with a good bias.
-  void start() {
-    REQUIRE(imu.begin(now) == Status::Ok);
-    rest(0.2);
-    imu.calibrateAtRest(now);
-    for (int i = 0; i < 400 && imu.isCalibrating(); ++i) rest(0.1);
-    REQUIRE(imu.calibrationStatus() == Status::Ok);
-  }
-  // |driver yaw change - true yaw change| since mark().
-  void mark() {
-    y0 = imu.yawDeg();
-    t0 = chip.trueYawDeg();
-  }
-  double yawError() const { return (imu.yawDeg() - y0) - (chip.trueYawDeg() - t0); }
-
-  FakeI2cBus bus;
-  Mpu6050Model chip;
-  Mpu6050<FakeI2cBus> imu;
-  uint32_t now, lastUpdate;
-  uint32_t loopUs = 10000;
-  bool updating = true;
-  Status last = Status::Ok;
-  long updates = 0, overflowReturns = 0, resetReturns = 0, busReturns = 0;
-  double y0 = 0, t0 = 0;
-};
-
+using Rig = imu_rig::ImuRig<>;  // 100 Hz loop
 }  // namespace
 
 TEST_CASE("no device: begin() fails fast with NoDevice after one transfer") {
@@ -225,40 +172,30 @@ struct FlakyBus {
 };
 
 TEST_CASE("a bus timeout in the middle of FIFO data: the FIFO is reset (alignment unknown)") {
-  FakeI2cBus fake;
-  Mpu6050Model chip;
-  fake.attach(0x68, &chip);
-  FlakyBus bus(fake);
-  Mpu6050<FlakyBus> imu(bus);
-  uint32_t now = 1000000;
-  auto rest = [&](double s) {
-    for (long i = 0; i < long(s * 1000); ++i) {
-      chip.advanceUs(1000);
-      now += 1000;
-      if (i % 10 == 0) imu.update(now);
-    }
-  };
-  REQUIRE(imu.begin(now) == Status::Ok);
-  rest(0.5);
-  for (int i = 0; i < 200; ++i) chip.advanceUs(1000);  // 40 samples queued: 80 bytes
-  now += 200000;
-  bus.arm(4);  // count, INT_STATUS, first 32 data bytes, then the second data read times out
-  const double y0 = imu.yawDeg();
-  CHECK(imu.update(now) == Status::BusTimeout);
-  CHECK(imu.counters().samples > 0);
-  rest(0.5);
-  CHECK(imu.counters().fifoResets == 1);
-  CHECK(imu.counters().busErrors == 1);
-  CHECK(imu.counters().reinits == 0);
-  CHECK(std::fabs(imu.yawDeg() - y0) < 0.5);  // uncalibrated, but no jump from shifted bytes
+  imu_rig::ImuRig<FlakyBus> r;
+  REQUIRE(r.imu.begin(r.now) == Status::Ok);
+  r.rest(0.5);
+  r.updating = false;
+  r.rest(0.2);  // 40 samples queued: 80 bytes
+  r.updating = true;
+  r.bus.arm(4);  // count, first 32 data bytes, second 32, then the last 16 time out half-way
+  const double y0 = r.imu.yawDeg();
+  CHECK(r.update() == Status::BusTimeout);
+  CHECK(r.imu.counters().samples > 0);
+  r.rest(0.5);
+  CHECK(r.imu.counters().fifoResets == 1);
+  CHECK(r.imu.counters().busErrors == 1);
+  CHECK(r.imu.counters().reinits == 0);
+  CHECK(std::fabs(r.imu.yawDeg() - y0) < 0.5);  // uncalibrated, but no jump from shifted bytes
   // ...whereas a NACK before any byte of the current sample moved keeps the FIFO.
-  for (int i = 0; i < 200; ++i) chip.advanceUs(1000);
-  now += 200000;
-  bus.failAt = 0;
-  fake.failNext(1, Status::BusNack);
-  CHECK(imu.update(now) == Status::BusNack);
-  rest(0.5);
-  CHECK(imu.counters().fifoResets == 1);
+  r.updating = false;
+  r.rest(0.2);
+  r.updating = true;
+  r.bus.failAt = 0;
+  r.fake.failNext(1, Status::BusNack);
+  CHECK(r.update() == Status::BusNack);
+  r.rest(0.5);
+  CHECK(r.imu.counters().fifoResets == 1);
 }
 
 TEST_CASE("repeated failures: bounded retries with back-off, then re-initialisation; yaw accounted") {

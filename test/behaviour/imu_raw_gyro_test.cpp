@@ -4,62 +4,18 @@
 #include "doctest_el.h"
 
 #include <cmath>
-#include <cstdio>
 #include <functional>
-#include <random>
 
-#include "encoderless/imu/mpu6050.h"
-#include "fakes/fake_i2c_bus.h"
-#include "models/mpu6050_model.h"
+#include "imu_rig.h"
 
-using encoderless::Mpu6050;
 using encoderless::Status;
-using encoderless::fakes::FakeI2cBus;
-using sim::Mpu6050Model;
 using sim::Mpu6050Params;
 
 namespace {
 
-// The chip on a bus, a host clock in µs and a loop that calls update() every loopUs.
-struct Rig {
-  explicit Rig(const Mpu6050Params& p, uint32_t startUs = 1000000u)
-      : chip(p), imu(bus, p.address), now(startUs), lastUpdate(startUs) {
-    bus.attach(p.address, &chip);
-  }
-  // Simulate `seconds` in 1 ms world steps with yaw rate rateAt(t) (deg/s, t from the call).
-  void run(double seconds, const std::function<double(double)>& rateAt) {
-    const long steps = long(seconds * 1000.0 + 0.5);
-    for (long i = 0; i < steps; ++i) {
-      chip.setTrueRatesDps(0, 0, rateAt(i * 0.001));
-      chip.advanceUs(1000);
-      now += 1000;
-      if (now - lastUpdate >= loopUs) {
-        lastUpdate = now;
-        last = imu.update(now);
-        ++updates;
-        if (jitter) loopUs = 1000u * uint32_t(1 + rng() % 60);
-      }
-    }
-  }
-  void rest(double seconds) {
-    run(seconds, [](double) { return 0.0; });
-  }
-  // Starts calibrateAtRest() and runs at rest until it ends (at most maxS).
-  Status calibrate(double maxS = 40.0) {
-    imu.calibrateAtRest(now);
-    for (double t = 0; t < maxS && imu.isCalibrating(); t += 0.1) rest(0.1);
-    return imu.calibrationStatus();
-  }
-
-  FakeI2cBus bus;
-  Mpu6050Model chip;
-  Mpu6050<FakeI2cBus> imu;
-  uint32_t now, lastUpdate;
-  uint32_t loopUs = 20000;  // 50 Hz, the thesis's control loop
-  bool jitter = false;
-  std::mt19937 rng{7};
-  Status last = Status::Ok;
-  long updates = 0;
+// The shared rig with the thesis's 50 Hz control loop.
+struct Rig : imu_rig::ImuRig<> {
+  explicit Rig(const Mpu6050Params& p) : ImuRig(p, 1000000u, 20000u) {}
 };
 
 // Trapezoidal turn of totalDeg at peakDps with 0.5 s ramps; returns its duration.
