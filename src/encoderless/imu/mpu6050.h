@@ -153,7 +153,8 @@ class Mpu6050 {
   ImuMode mode() const { return dmp_ ? ImuMode::Dmp : ImuMode::RawGyro; }
 
   /// Continuous yaw, degrees, CCW positive seen from above (three left turns read 1080).
-  float yawDeg() const { return yaw_.yawDeg(); }
+  /// (One call on AVR: a sketch reads it in many places.)
+  ENCODERLESS_AVR_NOINLINE float yawDeg() const { return yaw_.yawDeg(); }
   /// Sets the current yaw (deg), e.g. 0 to take the present heading as the reference.
   void setYawDeg(float deg) { yaw_.setYawDeg(deg); }
   /// Yaw rate (bias and scale corrected), deg/s, mean over the samples of the last update() that
@@ -188,7 +189,7 @@ class Mpu6050 {
   /// Bias removed from the rate, deg/s (in DMP mode: the DMP's residual drift).
   float biasDps() const { return yaw_.biasDps(); }
   /// Sets the bias (deg/s), e.g. one stored from an earlier calibration.
-  void setBiasDps(float b) { yaw_.setBiasDps(b); }
+  ENCODERLESS_AVR_NOINLINE void setBiasDps(float b) { yaw_.setBiasDps(b); }
   /// 1-sigma uncertainty of the last calibration as a drift, deg/min (0 unless the last
   /// calibrateAtRest() succeeded).
   float residualDriftDpm() const { return cal_.residualDriftDpm(); }
@@ -206,7 +207,7 @@ class Mpu6050 {
 
   /// Multiplies the corrected rate (a gyro scale calibrated later: 1/1.02 for one that reads 2 %
   /// high; negative if the chip is mounted upside down). Default 1.
-  void setScaleCorrection(float k) { yaw_.setScale(k); }
+  ENCODERLESS_AVR_NOINLINE void setScaleCorrection(float k) { yaw_.setScale(k); }
   float scaleCorrection() const { return yaw_.scale(); }
 
   /// Event counters since begin() (lostSamples is estimated from lostMs and the sample period).
@@ -235,7 +236,7 @@ class Mpu6050 {
   typedef Status (*DmpFn)(Mpu6050&, uint16_t take, uint16_t* done);
   static Status dmpHook(Mpu6050& m, uint16_t take, uint16_t* done) { return done ? m.dmpRead(take, *done) : m.dmpStep(); }
 
-  Status step() {
+  ENCODERLESS_ALWAYS_INLINE Status step() {  // update()'s
     if (state_ == State::Off) return Status::NotStarted;
     if (state_ == State::Failed) return Status::VerifyFailed;
     if (backoff_) {
@@ -249,7 +250,7 @@ class Mpu6050 {
   }
 
   // One deadline serves the settle and reset waits, the next configuration check and the back-off.
-  void deadlineIn(uint32_t us) { nextUs_ = now_ + us; }
+  ENCODERLESS_AVR_NOINLINE void deadlineIn(uint32_t us) { nextUs_ = now_ + us; }
   bool due() const { return reached(now_, nextUs_); }
 
   // --- bus access: every failure is counted and starts the back-off ---
@@ -345,6 +346,8 @@ class Mpu6050 {
     periodS_ = float(ticks) * 125e-6f;
     static_assert(kZuptBlockS == 0.5f, "4000 ticks of 125 us");
     halfSecond_ = uint16_t(4000u / ticks);  // zero-rate update block (kZuptBlockS)
+    const uint32_t a = uint32_t(cfg_.noDataTimeoutMs) * 1000u, b = 5u * periodUs();
+    noDataUs_ = a > b ? a : b;
   }
   ENCODERLESS_ALWAYS_INLINE uint32_t periodUs() const { return uint32_t(periodTicks_) * 125u; }
 
@@ -517,14 +520,9 @@ class Mpu6050 {
   }
 
   // --- running ---
-  ENCODERLESS_ALWAYS_INLINE uint32_t noDataUs() const {
-    const uint32_t a = uint32_t(cfg_.noDataTimeoutMs) * 1000u, b = 5u * periodUs();
-    return a > b ? a : b;
-  }
-
   /// Accounts for the time since the last sample: integrated with the last rate (withRate), or,
   /// when the DMP kept running through it, left to the next packet's quaternion. Counted either way.
-  void fillGap(bool withRate) {
+  ENCODERLESS_AVR_NOINLINE void fillGap(bool withRate) {
     const uint32_t gapUs = elapsedUs(now_, lastSampleHostUs_);
     lastSampleHostUs_ = now_;
     const float gapS = float(gapUs) * 1e-6f;
@@ -546,7 +544,7 @@ class Mpu6050 {
     return Status::FifoOverflow;
   }
 
-  void fifoEmptyNow() { emptyAtUs_ = quietUntilUs_ = now_; }
+  ENCODERLESS_AVR_NOINLINE void fifoEmptyNow() { emptyAtUs_ = quietUntilUs_ = now_; }
 
   Status readCount(uint16_t& count) {
     uint8_t c[2] = {0, 0};
@@ -555,7 +553,7 @@ class Mpu6050 {
     return s;
   }
 
-  Status poll() {
+  ENCODERLESS_ALWAYS_INLINE Status poll() {  // step()'s
     // No sample can have arrived yet (see below): a busy loop does not pay a bus transfer for nothing.
     if (!reached(now_, quietUntilUs_)) return Status::NoData;
     if (fifoSuspect_) return resetFifo();
@@ -572,7 +570,7 @@ class Mpu6050 {
     if (s != Status::Ok) return s;
     if (count == 0) {
       fifoEmptyNow();
-      return elapsedUs(now_, lastSampleHostUs_) > noDataUs() ? reinit() : Status::NoData;
+      return elapsedUs(now_, lastSampleHostUs_) > noDataUs_ ? reinit() : Status::NoData;
     }
     s = checkFifo(count);
     if (s != Status::Ok) return s;
@@ -768,6 +766,7 @@ class Mpu6050 {
   float periodS_ = 0.005f;
   uint16_t periodTicks_ = 40;
   uint16_t halfSecond_ = 100;  // samples per kZuptBlockS
+  uint32_t noDataUs_ = 50000;  // no sample for this long: check the chip (noDataTimeoutMs, >= 5 periods)
   YawIntegrator yaw_;
   RateBlock block_;  // shared by the calibration and the zero-velocity update (never both at once)
   ZeroRateUpdate zupt_;

@@ -17,7 +17,7 @@ struct RateBlock {
   uint16_t n = 0;      ///< samples
   int16_t ref = 0;     ///< the block's first sample: deviations from it keep the float variance exact
 
-  ENCODERLESS_ALWAYS_INLINE void clear() {
+  ENCODERLESS_AVR_NOINLINE void clear() {
     sum = 0;
     sumSq = 0;
     n = 0;

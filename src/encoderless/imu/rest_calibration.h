@@ -5,7 +5,8 @@
 // zero-rate offset is within +-20 deg/s). A window that fails any of them starts again; after the
 // timeout the procedure gives up with Moved (it kept seeing motion) or Timeout (no or unsettled data).
 // The caller sums the samples of each segment in a RateBlock (integers) and hands over its mean and
-// variance: the float work is per segment, not per sample.
+// variance: the float work is per segment, not per sample. The procedure keeps the eight means and
+// judges them with integer compares of their bits; their sum and spread are taken only when asked.
 #ifndef ENCODERLESS_IMU_REST_CALIBRATION_H
 #define ENCODERLESS_IMU_REST_CALIBRATION_H
 
@@ -64,23 +65,23 @@ class RestCalibration {
   ENCODERLESS_ALWAYS_INLINE void addSegment(float meanDps, float varDps) {
     if (status_ != Status::Busy) return;
     if (segs_ == 0) {
-      sumM_ = sumM2_ = sumV_ = 0.0f;
-      segMin_ = segMax_ = meanDps;
+      sumV_ = 0.0f;
+      lo_ = hi_ = meanDps;
     }
-    if (meanDps < segMin_) segMin_ = meanDps;
-    if (meanDps > segMax_) segMax_ = meanDps;
-    sumM_ += meanDps;
-    sumM2_ += meanDps * meanDps;
+    means_[segs_++] = meanDps;
     sumV_ += varDps;
-    ++segs_;
-    // Judged per segment: the sample spread inside it, the spread of the means so far, its mean.
-    if (varDps > kRestMaxStdDps * kRestMaxStdDps || segMax_ - segMin_ > kRestMaxSegmentSpreadDps ||
-        fabsf(meanDps) > kRestMaxAbsRateDps) {
+    if (meanDps < lo_) lo_ = meanDps;
+    if (meanDps > hi_) hi_ = meanDps;
+    // Judged per segment: the sample spread inside it, the spread of the means so far, its mean
+    // (hi_ - lo_ >= 0 and the limits are positive: the bits order them).
+    if (floatBits(varDps) > floatBits(kRestMaxStdDps * kRestMaxStdDps) ||
+        floatBits(hi_ - lo_) > floatBits(kRestMaxSegmentSpreadDps) ||
+        magnitudeBits(meanDps) > bitsOf(kRestMaxAbsRateDps)) {
       restart(true);
       return;
     }
     if (segs_ < kSegments) return;
-    if (settled_ && fabsf(biasDps()) > kRestSettledDps) {
+    if (settled_ && magnitudeBits(biasDps()) > bitsOf(kRestSettledDps)) {
       restart(false);
       return;
     }
@@ -96,15 +97,21 @@ class RestCalibration {
   ENCODERLESS_ALWAYS_INLINE bool running() const { return status_ == Status::Busy; }
 
   /// Mean rate of the accepted window, deg/s (valid once status() is Ok).
-  float biasDps() const { return sumM_ * (1.0f / float(kSegments)); }
+  ENCODERLESS_AVR_NOINLINE float biasDps() const {
+    float sum = 0.0f;
+    for (uint8_t i = 0; i < kSegments; ++i) sum += means_[i];
+    return sum * (1.0f / float(kSegments));
+  }
   /// Samples in the accepted window (its sensor time is this times the period).
   ENCODERLESS_ALWAYS_INLINE uint32_t windowSamples() const { return uint32_t(segLen_) * kSegments; }
   /// 1-sigma uncertainty of biasDps() as a drift, deg/min: the larger of the sample and the
   /// segment-mean estimates (the latter also sees slow wander and correlated noise). 0 unless Ok.
   float residualDriftDpm() const {
     if (status_ != Status::Ok) return 0.0f;
-    const float n = float(kSegments);
-    const float segVar = (sumM2_ - sumM_ * sumM_ * (1.0f / n)) * (1.0f / (n - 1.0f));  // of the segment means
+    const float n = float(kSegments), m = biasDps();
+    float ss = 0.0f;
+    for (uint8_t i = 0; i < kSegments; ++i) ss += (means_[i] - m) * (means_[i] - m);
+    const float segVar = ss * (1.0f / (n - 1.0f));  // of the segment means
     const float a = sumV_ * (1.0f / n) / float(windowSamples()), b = segVar * (1.0f / n);
     const float w = a > b ? a : b;
     return w > 0.0f ? 60.0f * sqrtf(w) : 0.0f;
@@ -113,15 +120,15 @@ class RestCalibration {
   uint16_t restarts() const { return restarts_; }
 
  private:
-  void restart(bool motion) {
+  ENCODERLESS_AVR_NOINLINE void restart(bool motion) {
     if (restarts_ < 0xFFFF) ++restarts_;
     if (motion) sawMotion_ = true;
     segs_ = 0;
   }
 
   RestCalibrationConfig cfg_;
-  // Sums over the segments of their mean, its square and their variance; extremes of the means (deg/s).
-  float sumM_ = 0.0f, sumM2_ = 0.0f, sumV_ = 0.0f, segMin_ = 0.0f, segMax_ = 0.0f;
+  float means_[kSegments] = {0, 0, 0, 0, 0, 0, 0, 0};  // of the window's segments so far, deg/s
+  float sumV_ = 0.0f, lo_ = 0.0f, hi_ = 0.0f;           // sum of their variances; extremes of the means
   uint32_t deadlineUs_ = 0;
   uint16_t segLen_ = 1;
   uint16_t restarts_ = 0;

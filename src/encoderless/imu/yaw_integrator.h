@@ -54,7 +54,7 @@ class YawIntegrator {
   /// Continuous yaw, degrees, CCW positive.
   ENCODERLESS_ALWAYS_INLINE float yawDeg() const { return float(whole_) + frac_; }
   /// Corrected yaw rate of the last increment, deg/s (0 before one). Divides only when asked.
-  float rateDps() const { return lastS_ > 0.0f ? lastDeg_ / lastS_ : 0.0f; }
+  ENCODERLESS_AVR_NOINLINE float rateDps() const { return lastS_ > 0.0f ? lastDeg_ / lastS_ : 0.0f; }
 
   ENCODERLESS_ALWAYS_INLINE void setBiasDps(float b) { biasDps_ = b; }
   ENCODERLESS_ALWAYS_INLINE float biasDps() const { return biasDps_; }
