@@ -77,7 +77,7 @@ struct Mpu6050Counters {
 
 namespace mpu6050 {
 /// Deg/s per LSB for FS_SEL 0..3 (a table: no division at run time).
-inline float dpsPerLsb(uint8_t fsSel) {
+ENCODERLESS_ALWAYS_INLINE inline float dpsPerLsb(uint8_t fsSel) {
   return fsSel == 0 ? 1.0f / 131.0f : fsSel == 1 ? 1.0f / 65.5f : fsSel == 2 ? 1.0f / 32.8f : 1.0f / 16.4f;
 }
 /// DMP mode feeds the calibration and the zero-velocity update in milli-deg/s.

@@ -6,6 +6,8 @@
 
 #include <stdint.h>
 
+#include "../core/numeric.h"
+
 namespace encoderless {
 namespace mpu6050 {
 
@@ -89,7 +91,7 @@ constexpr uint8_t kDmpPacketSize612 = 28;
 /// Gyro rate of the DLPF setting, Hz: 8 kHz with DLPF_CFG 0 or 7, else 1 kHz.
 constexpr uint16_t gyroRateHz(uint8_t dlpfCfg) { return (dlpfCfg == 0 || dlpfCfg == 7) ? 8000 : 1000; }
 /// FS_SEL for a full scale of at least dps (250, 500, 1000 or 2000; larger asks get 2000).
-constexpr uint8_t fsSelFor(uint16_t dps) { return dps <= 250 ? 0 : dps <= 500 ? 1 : dps <= 1000 ? 2 : 3; }
+ENCODERLESS_ALWAYS_INLINE constexpr uint8_t fsSelFor(uint16_t dps) { return dps <= 250 ? 0 : dps <= 500 ? 1 : dps <= 1000 ? 2 : 3; }
 /// Gyro LSB per deg/s for FS_SEL 0..3 (131, 65.5, 32.8, 16.4).
 constexpr float lsbPerDps(uint8_t fsSel) {
   return fsSel == 0 ? 131.0f : fsSel == 1 ? 65.5f : fsSel == 2 ? 32.8f : 16.4f;
@@ -102,7 +104,7 @@ constexpr uint8_t kWhoAmIMpu6050 = 0x68;  ///< genuine MPU6050 / MPU6000 (AD0 is
 ///   0x70 MPU6500, 0x71 MPU9250, 0x73 MPU9255 (MPU6500-class: FIFO 512 bytes, overflow is still
 ///   seen through INT_STATUS); 0x74 and 0x75 (bits 6:1 = 0x3A, accepted by ElectronicCats as clones).
 /// DMP images are chip-specific: the MotionApps images are for the genuine 0x68 part.
-constexpr bool isKnownWhoAmI(uint8_t v) {
+ENCODERLESS_ALWAYS_INLINE constexpr bool isKnownWhoAmI(uint8_t v) {
   return v == 0x68 || v == 0x98 || v == 0x70 || v == 0x71 || v == 0x73 || v == 0x74 || v == 0x75;
 }
 

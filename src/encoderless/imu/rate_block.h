@@ -23,7 +23,7 @@ struct RateBlock {
     n = 0;
   }
   /// Adds x; the first sample of a block becomes its reference.
-  void add(int16_t x) {
+  ENCODERLESS_ALWAYS_INLINE void add(int16_t x) {  // one caller per mode
     if (n == 0) ref = x;
     const int32_t d = int32_t(x) - ref;
     sum += d;
@@ -34,7 +34,7 @@ struct RateBlock {
   }
   /// Mean rate (deg/s) and population variance ((deg/s)^2; may come out a rounding error below 0)
   /// of the block, with dpsPerCount deg/s per count; n must be > 0. The only float work of a block.
-  void stats(float dpsPerCount, float& meanDps, float& varDps) const {
+  ENCODERLESS_ALWAYS_INLINE void stats(float dpsPerCount, float& meanDps, float& varDps) const {
     const float kn = dpsPerCount / float(n);
     const float m = float(sum) * kn;  // deg/s above the reference
     meanDps = m + float(ref) * dpsPerCount;

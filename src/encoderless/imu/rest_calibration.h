@@ -89,7 +89,7 @@ class RestCalibration {
   }
 
   /// Checks the timeout (host time). Returns Busy, Ok, Moved, Timeout or Aborted; NotStarted before start().
-  Status poll(uint32_t nowUs) {
+  ENCODERLESS_ALWAYS_INLINE Status poll(uint32_t nowUs) {
     if (status_ == Status::Busy && reached(nowUs, deadlineUs_)) status_ = sawMotion_ ? Status::Moved : Status::Timeout;
     return status_;
   }

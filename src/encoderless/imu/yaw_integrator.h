@@ -21,7 +21,7 @@ class YawIntegrator {
     lastS_ = 0.0f;
   }
   /// Yaw 0 and no rate (stores only: no float conversion).
-  void reset() {
+  ENCODERLESS_ALWAYS_INLINE void reset() {
     whole_ = 0;
     frac_ = lastDeg_ = lastS_ = 0.0f;
   }
@@ -44,7 +44,7 @@ class YawIntegrator {
   void addRate(float rateDps, float dtS) { addDelta(rateDps * dtS, dtS); }
 
   /// Integrates dtS seconds for which no samples exist with the last corrected rate.
-  void fillGap(float dtS) {
+  ENCODERLESS_ALWAYS_INLINE void fillGap(float dtS) {
     if (dtS > 0.0f) accumulate(rateDps() * dtS);
   }
 
