@@ -2,8 +2,9 @@
 // 50 Hz pulses on the pin (1500 µs until written, as the Arduino library), writeMicroseconds()
 // clamps to [min, max], write() below MIN_PULSE_WIDTH is an angle 0..180 mapped onto [min, max],
 // detach() stops the pulses. With the compute model (arduino_sim::Costs::compute) a write costs
-// the AVR's time for the call and for the computation before it; with Costs::servoPulse the width
-// reaches the servo model when its pulse has ended (its own width later).
+// the AVR's time for the call and for the computation before it (a repeat, the computation only);
+// with Costs::servoPulse the width reaches the servo model when its pulse has ended (its own
+// width later).
 #ifndef ARDUINO_SIM_SERVO_H
 #define ARDUINO_SIM_SERVO_H
 
@@ -24,6 +25,10 @@ class Servo {
   void detach();
   void write(int value);
   void writeMicroseconds(int us);
+  /// Not in the Arduino API: encoderless::ServoPin calls it instead of writeMicroseconds() when
+  /// the width is the one already being sent. Nothing changes on the pin; the compute model
+  /// charges the step's computation as at a write (without the write call's own time).
+  void repeatMicroseconds(int us);
   int read();
   int readMicroseconds();
   bool attached();

@@ -36,38 +36,63 @@ struct Costs {
   bool serialTiming = true;      ///< Serial output drains at the baud rate (false: free)
 
   // ---- the sketch's own computation (the compute model) ----
-  // The host runs the sketch's code in no simulated time; a 16 MHz AVR needs milliseconds for a
-  // control step, so there its commands leave later after the gyro data than here. The compute
-  // model charges that work, deterministically (never from a wall clock), at the Arduino call that
-  // follows it, in amounts measured on the AVR build: SelfCalibrate in the firmware harness
-  // (extras/firmware, Mega, simavr cycle counts), function timings from --profile-symbol on
-  // Mpu6050::update and Servo::writeMicroseconds. `extras/sim/arduino/measure-compute` measures
-  // them again (the AVR code gets faster; update the figures below with what it prints).
-  // Measured on the library of commit 906dfeb (Mega, SelfCalibrate, seed 1, medians, from the profile
-  // extras/tools/bench leaves); at 9ebdd1e they were 72, 501, 398, 99 and 43 µs, at 164677e,
-  // before the AVR speed-ups, 104, 1052, 524, 142 and 43 µs.
+  // The host runs the sketch's code in no simulated time; a 16 MHz AVR needs about a millisecond
+  // for a control step, so there its commands leave later after the gyro data than here. The
+  // compute model charges that work, deterministically (never from a wall clock), per unit of work
+  // the sketch does, each at the Arduino call that comes with it: a poll (a clock read), a register
+  // read, a FIFO read (its samples' yaw work), an IR reading, a control step (its first servo
+  // command, written or not), each further servo command of the step, each Servo write. The
+  // amounts are measured on the AVR build: SelfCalibrate in the firmware harness (extras/firmware,
+  // Mega, simavr cycle counts) with Mpu6050::update, SharpIr::update, Mixer::drive,
+  // Servo::writeMicroseconds and micros timed from entry to return (--profile-symbol).
+  // `extras/sim/arduino/measure-compute` measures every one of them again (the AVR code gets
+  // faster; update the figures below with what it prints).
+  // Measured on the library of commit 528e9ed with ServoPin's repeat skip (Mega, SelfCalibrate,
+  // seed 1, medians); at 906dfeb the read, step, command, side and call figures were 74, 426, 392,
+  // 51, 3 µs, at 164677e, before the AVR speed-ups, 104, 1052, 524, 142, 43 µs (the poll, FIFO and
+  // IR work was not charged then).
   /// On unless the environment has EL_SIM_COMPUTE=0 when the Costs are made (run() with
   /// keepCosts = false, or the first use of the runtime): false = computation takes no time.
   bool compute = computeModelDefault();
   /// Per Wire.requestFrom(): the driver's work around a register read (an Mpu6050::update()
   /// that reads the FIFO count and finds no data, less its I2C bus time).
   uint32_t computeI2cReadUs = 74;
-  /// Before the first Servo::writeMicroseconds() of a step (a servo write not right after
-  /// another one) while a control loop runs, i.e. the previous step's writes are at most
-  /// controlLoopGapUs old: the control law, mixing and servo map after the sensor reads (end of
-  /// the last Mpu6050::update() to the first servo write in steps C..E).
-  uint32_t computeControlStepUs = 426;
-  /// The same for a command after a pause (no writes for more than controlLoopGapUs: an open-loop
-  /// pulse step, a stop): the dead-zone step B's pulse steps.
-  uint32_t computeCommandUs = 392;
-  /// A closed loop writes every control period (SelfCalibration 5 ms, the planner 10 ms); the
+  /// On top, per Wire.requestFrom() of kFifoRegister (a FIFO data read): the yaw integration and
+  /// zero-rate work of the samples it brings (an Mpu6050::update() that reads the count and one
+  /// transfer of samples, less its bus time and two computeI2cReadUs).
+  uint32_t computeFifoReadUs = 106;
+  /// The register a FIFO data read starts at (the MPU6050's FIFO_R_W): the one register the
+  /// compute model knows, since a FIFO read brings work no other read does.
+  static constexpr uint8_t kFifoRegister = 0x74;
+  /// Per analogRead(), after the conversion: the IR code around a reading (a SharpIr::update()
+  /// that reads, less analogReadUs). The library reads analog inputs for the Sharp ranger only.
+  uint32_t computeAnalogReadUs = 146;
+  /// Per micros() call, before the clock is read: the library's polling between two clock reads
+  /// (a sketch loop that finds nothing due: Mpu6050::update() skipping the bus, SharpIr::update()
+  /// without a reading, the control loops' time checks). The AVR's poll loop period, shared among
+  /// its micros() calls, less clockReadUs. Without it the native loop polls every 8 µs instead of
+  /// 30, its 5 ms control steps hardly drift against the gyro's samples and the servos' frames,
+  /// and the relay tuner falls into oscillations locked to the frames (Tu 0.120 s, Ku up to 30 %
+  /// high on a third of the seeds).
+  uint32_t computePollUs = 11;
+  /// Before the first servo command of a step (a ServoPin write, sent or skipped as a repeat:
+  /// Servo::writeMicroseconds or Servo::repeatMicroseconds, not right after another one) while a
+  /// control loop runs, i.e. the previous step's commands are at most controlLoopGapUs old: the
+  /// control law, mixing and servo map after the sensor reads (end of the last Mpu6050::update()
+  /// or SharpIr::update() to the first servo write, in steps that write both servos).
+  uint32_t computeControlStepUs = 416;
+  /// The same for a command after a pause (no commands for more than controlLoopGapUs: an
+  /// open-loop pulse step, a stop): the dead-zone step B's pulse steps.
+  uint32_t computeCommandUs = 386;
+  /// A closed loop commands every control period (SelfCalibration 5 ms, the planner 10 ms); the
   /// open-loop sweeps change a pulse every 60 ms or more.
   uint32_t controlLoopGapUs = 25000;
-  /// Before each further servo write of the same step: the other side's mixing and servo map
-  /// (start-to-start spacing of the writes, minus one write call).
-  uint32_t computeServoSideUs = 51;
+  /// Before each further servo command of the same step: the other side's mixing and servo map
+  /// (start-to-start spacing of the writes of a step that writes both, minus one write call).
+  uint32_t computeServoSideUs = 52;
   /// Each Servo::writeMicroseconds() call itself (the project's AVR Servo library: ~50 cycles
-  /// since its microseconds-to-ticks conversion is a multiply; 680 with the 32-bit divide).
+  /// since its microseconds-to-ticks conversion is a multiply; 680 with the 32-bit divide). A
+  /// repeat costs nothing of it: ServoPin does not call the library.
   uint32_t computeServoCallUs = 3;
 
   // ---- when a servo acts on a written width ----

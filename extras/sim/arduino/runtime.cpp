@@ -328,6 +328,7 @@ int analogRead(uint8_t pin) {
     if (raw > 1023) raw = 1023;
   }
   spend(st().costs.analogReadUs);
+  if (st().costs.compute) spend(st().costs.computeAnalogReadUs);  // the IR code with the reading
   return raw;
 }
 
@@ -347,6 +348,7 @@ void detachInterrupt(uint8_t) {}
 
 // ---- time ----
 unsigned long micros() {
+  if (st().costs.compute) spend(st().costs.computePollUs);  // the polling since the last clock read
   const uint64_t t = board().nowUs() + st().microsOffset;
   spend(st().costs.clockReadUs);
   uint32_t v = uint32_t(t);
@@ -731,8 +733,10 @@ uint8_t TwoWire::requestFrom(uint8_t address, uint8_t quantity, uint32_t iaddres
   if (quantity > BUFFER_LENGTH) quantity = BUFFER_LENGTH;
   encoderless::fakes::FakeI2cBus& bus = board().i2c();
   Status s;
+  bool fifo = false;
   if (pending_ && pendingAddr_ == address) {
     s = bus.read(address, pendingReg_, rx_, quantity);
+    fifo = pendingReg_ == arduino_sim::Costs::kFifoRegister;
   } else {
     flushPendingSelect();
     s = bus.readCurrent(address, rx_, quantity);
@@ -740,10 +744,12 @@ uint8_t TwoWire::requestFrom(uint8_t address, uint8_t quantity, uint32_t iaddres
   pending_ = false;
   rxPos_ = 0;
   rxLen_ = 0;
-  if (st().costs.compute) spend(st().costs.computeI2cReadUs);
+  const arduino_sim::Costs& c = st().costs;
+  if (c.compute) spend(c.computeI2cReadUs);
   if (s == Status::Ok) {
     spendBytes(size_t(quantity) + 1);
     rxLen_ = quantity;
+    if (c.compute && fifo) spend(c.computeFifoReadUs);  // the samples' work, once they are in
     return quantity;
   }
   spendBytes(1);
@@ -798,33 +804,43 @@ void Servo::write(int value) {
   writeMicroseconds(value);
 }
 
-// The compute model's servo charges (Costs): the first write of a step (one not right after
-// another servo write: some other Arduino call came between, progressCount() moved) brings the
-// step's computation, a control step's when the previous step wrote at most controlLoopGapUs
-// ago, a lone command's otherwise; each further write of the step the other side's.
+// The compute model's servo charges (Costs), per servo command, written or repeated: the first
+// command of a step (one not right after another servo command: some other Arduino call came
+// between, progressCount() moved) brings the step's computation, a control step's when the
+// previous step commanded at most controlLoopGapUs ago, a lone command's otherwise; each further
+// command of the step the other side's. So a step is charged once whether it writes both servos,
+// one, or none (ServoPin skips a width it is already sending and calls repeatMicroseconds()).
+static void chargeServoCommand() {
+  arduino_sim::State& s = st();
+  if (arduino_sim::progressCount() == s.servoProgress) {
+    spend(s.costs.computeServoSideUs);
+    return;
+  }
+  const uint64_t now = arduino_sim::nowUs();
+  const bool loop = s.servoStepSeen && now - s.servoStepUs <= s.costs.controlLoopGapUs;
+  spend(loop ? s.costs.computeControlStepUs : s.costs.computeCommandUs);
+  s.servoStepUs = now;
+  s.servoStepSeen = true;
+}
+
 void Servo::writeMicroseconds(int us) {
   if (channel_ == INVALID_SERVO) return;
   if (us < minUs_) us = minUs_;
   if (us > maxUs_) us = maxUs_;
   const bool charge = arduino_sim::attached() && st().costs.compute;
-  if (charge) {
-    arduino_sim::State& s = st();
-    if (arduino_sim::progressCount() == s.servoProgress) {
-      spend(s.costs.computeServoSideUs);
-    } else {
-      const uint64_t now = arduino_sim::nowUs();
-      const bool loop = s.servoStepSeen && now - s.servoStepUs <= s.costs.controlLoopGapUs;
-      spend(loop ? s.costs.computeControlStepUs : s.costs.computeCommandUs);
-      s.servoStepUs = now;
-      s.servoStepSeen = true;
-    }
-  }
+  if (charge) chargeServoCommand();
   pulseUs_ = uint16_t(us);
   if (attached_ && arduino_sim::attached()) arduino_sim::sendServo(pin_, pulseUs_);
   if (charge) {
     spend(st().costs.computeServoCallUs);
     st().servoProgress = arduino_sim::progressCount();
   }
+}
+
+void Servo::repeatMicroseconds(int) {
+  if (channel_ == INVALID_SERVO || !arduino_sim::attached() || !st().costs.compute) return;
+  chargeServoCommand();
+  st().servoProgress = arduino_sim::progressCount();
 }
 
 int Servo::read() {

@@ -2,7 +2,8 @@
 // the project's extras/ Servo-compatible library): attach(pin, minUs, maxUs), writeMicroseconds(),
 // detach(). Templated, so this header does not include Servo.h: the sketch picks the library.
 // The servo is attached on the first writeMicroseconds() and detached by stop(), so a
-// continuous-rotation servo gets no pulses at all (it stands still, whatever its trim).
+// continuous-rotation servo gets no pulses at all (it stands still, whatever its trim). A width
+// already being sent is not written again (the control loop repeats widths every step).
 #ifndef ENCODERLESS_ARDUINO_SERVO_PIN_H
 #define ENCODERLESS_ARDUINO_SERVO_PIN_H
 
@@ -12,6 +13,16 @@
 namespace encoderless {
 namespace detail {
 struct PlaceServo {};
+
+// A Servo class with a repeatMicroseconds(us) member hears of each write ServoPin skips: the
+// native simulator's charges the control step's AVR computation there, as at a write. The Arduino
+// libraries have no such member, so this costs them nothing.
+template <typename S>
+inline auto servoRepeat(S& s, uint16_t us, int) -> decltype(s.repeatMicroseconds(us), void()) {
+  s.repeatMicroseconds(us);
+}
+template <typename S>
+inline void servoRepeat(S&, uint16_t, long) {}
 }  // namespace detail
 }  // namespace encoderless
 
@@ -32,8 +43,14 @@ class ServoPin {
   constexpr explicit ServoPin(uint8_t pin, uint16_t minUs = 544, uint16_t maxUs = 2400)
       : storage_{}, pin_(pin), minUs_(minUs), maxUs_(maxUs) {}
 
-  /// Starts (attaching if needed) or keeps pulsing at pulseUs (µs). Blocks on nothing.
+  /// Starts (attaching if needed) or keeps pulsing at pulseUs (µs). Blocks on nothing. Writing the
+  /// width already being sent leaves the Servo library alone (a write converts to timer ticks
+  /// with interrupts off).
   void writeMicroseconds(uint16_t pulseUs) {
+    if (active_ && pulseUs == pulseUs_) {
+      detail::servoRepeat(servo(), pulseUs, 0);
+      return;
+    }
     if (!active_) {
       servo().attach(pin_, minUs_, maxUs_);
       active_ = true;

@@ -43,6 +43,7 @@ std::string printed(BareBoard& b) {
 }  // namespace
 
 TEST_CASE("micros and millis cost 4 us per call, micros has 4 us steps, delay takes its time") {
+  ModelsOff off;  // the calls' own costs (the poll and IR work: compute_model_test.cpp)
   BareBoard b;
   arduino_sim::begin(b);
   b.advanceTo(1001);
@@ -60,6 +61,7 @@ TEST_CASE("micros and millis cost 4 us per call, micros has 4 us steps, delay ta
 }
 
 TEST_CASE("a busy loop on micros() ends, 4 us per poll") {
+  ModelsOff off;  // the calls' own costs (the poll and IR work: compute_model_test.cpp)
   BareBoard b;
   arduino_sim::begin(b);
   const unsigned long start = micros();
@@ -71,6 +73,7 @@ TEST_CASE("a busy loop on micros() ends, 4 us per poll") {
 }
 
 TEST_CASE("micros wraps like the AVR one when offset, and millis keeps counting") {
+  ModelsOff off;  // the calls' own costs (the poll and IR work: compute_model_test.cpp)
   BareBoard b;
   arduino_sim::begin(b);
   arduino_sim::setMicrosOffset(0xFFFFFFFFu - 999u);
@@ -201,6 +204,7 @@ TEST_CASE("pins: outputs read back, inputs come from the board; 4 us per call") 
 }
 
 TEST_CASE("analogRead: A0..A15 or channel numbers, 112 us, internal reference scales up") {
+  ModelsOff off;  // the calls' own costs (the poll and IR work: compute_model_test.cpp)
   BareBoard b;
   arduino_sim::begin(b);
   b.setAnalog(0, 300);

@@ -10,6 +10,7 @@
 
 #include "arduino_sim.h"
 #include "bare_board.h"
+#include "encoderless/arduino/servo_pin.h"
 #include "fakes/fake_i2c_bus.h"
 // The Arduino headers last: their AVR-style macros (min, max, abs...) stay defined from here on.
 #include <Arduino.h>
@@ -39,9 +40,9 @@ struct Models {
   ~Models() { arduino_sim::costs() = saved; }
 };
 
-void registerRead() {
+void registerRead(uint8_t reg = 0x72) {
   Wire.beginTransmission(0x68);
-  Wire.write(0x72);
+  Wire.write(reg);
   Wire.endTransmission(false);
   Wire.requestFrom(0x68, 2);
 }
@@ -78,6 +79,101 @@ TEST_CASE("compute model: each requestFrom costs the driver's work on top of the
     registerRead();
     // (2 + 3 bytes) x 25 µs of bus, and with the model the driver's work.
     CHECK(b.nowUs() == 125u + (compute ? arduino_sim::costs().computeI2cReadUs : 0u));
+    arduino_sim::end();
+  }
+}
+
+TEST_CASE("compute model: a FIFO data read also costs its samples' work, other reads do not") {
+  Models m(true, false);
+  const arduino_sim::Costs& c = arduino_sim::costs();
+  REQUIRE(c.computeFifoReadUs > 0u);
+  BareBoard b;
+  Regs dev;
+  b.i2c().attach(0x68, &dev);
+  arduino_sim::begin(b);
+  Wire.begin();
+  Wire.setClock(400000);
+  registerRead(0x72);  // FIFO_COUNT
+  const uint64_t count = b.nowUs();
+  registerRead(arduino_sim::Costs::kFifoRegister);
+  CHECK(b.nowUs() - count == count + c.computeFifoReadUs);
+  const uint64_t fifo = b.nowUs();
+  registerRead(0x3A);  // INT_STATUS: a register read like the count's
+  CHECK(b.nowUs() - fifo == count);
+  arduino_sim::end();
+}
+
+TEST_CASE("compute model: each micros() brings the polling since the last clock read, before the read") {
+  for (bool compute : {false, true}) {
+    Models m(compute, false);
+    const arduino_sim::Costs& c = arduino_sim::costs();
+    REQUIRE(c.computePollUs > 0u);
+    BareBoard b;
+    arduino_sim::begin(b);
+    const uint32_t poll = compute ? c.computePollUs : 0u;
+    const unsigned long t = micros();
+    CHECK(t == poll - poll % c.microsResolutionUs);  // read after the polling
+    CHECK(b.nowUs() == poll + c.clockReadUs);
+    (void)millis();  // the library polls with micros(): millis() stays the bare clock read
+    CHECK(b.nowUs() == poll + 2u * c.clockReadUs);
+    arduino_sim::end();
+  }
+}
+
+TEST_CASE("compute model: an analogRead costs the IR code's work after the conversion") {
+  for (bool compute : {false, true}) {
+    Models m(compute, false);
+    const arduino_sim::Costs& c = arduino_sim::costs();
+    REQUIRE(c.computeAnalogReadUs > 0u);
+    BareBoard b;
+    arduino_sim::begin(b);
+    (void)analogRead(A0);
+    CHECK(b.nowUs() == c.analogReadUs + (compute ? c.computeAnalogReadUs : 0u));
+    arduino_sim::end();
+  }
+}
+
+TEST_CASE("compute model: a control step is charged once whether it writes both servos, one or none") {
+  for (bool compute : {false, true}) {
+    Models m(compute, false);
+    const arduino_sim::Costs& c = arduino_sim::costs();
+    BareBoard b;
+    arduino_sim::begin(b);
+    // Through ServoPin, as the library writes: it skips a width already being sent.
+    encoderless::ServoPin<Servo> left(7), right(6);
+    const std::vector<BareBoard::ServoEvent>& log = b.servoLog();
+    left.writeMicroseconds(1500);  // attaches and writes: the first command, after no loop
+    right.writeMicroseconds(1500);
+    delay(5);
+    // Widths per step: both new, left new, right new, none new (three times), both new.
+    const uint16_t widths[][2] = {{1510, 1490}, {1520, 1490}, {1520, 1480}, {1520, 1480},
+                                  {1520, 1480}, {1520, 1480}, {1530, 1470}};
+    size_t writes = 0;
+    for (const auto& w : widths) {
+      (void)micros();  // the sensor reads of a step
+      const uint64_t t0 = b.nowUs();
+      const size_t logged = log.size();
+      left.writeMicroseconds(w[0]);
+      right.writeMicroseconds(w[1]);
+      const size_t written = log.size() - logged;
+      writes += written;
+      const uint64_t spent = b.nowUs() - t0;
+      if (compute)
+        CHECK(spent == c.computeControlStepUs + c.computeServoSideUs + written * c.computeServoCallUs);
+      else
+        CHECK(spent == 0u);
+      delay(5);
+    }
+    CHECK(writes == 2u + 1u + 1u + 0u + 2u);  // the repeats reached no servo
+    CHECK(b.lastPulseUs(7) == 1530);
+    CHECK(b.lastPulseUs(6) == 1470);
+    // A pause longer than controlLoopGapUs: the next step, a repeat of both, is a lone command.
+    delay(100);
+    (void)micros();
+    const uint64_t t1 = b.nowUs();
+    left.writeMicroseconds(1530);
+    right.writeMicroseconds(1470);
+    CHECK(b.nowUs() - t1 == (compute ? c.computeCommandUs + c.computeServoSideUs : 0u));
     arduino_sim::end();
   }
 }
