@@ -167,13 +167,28 @@ TEST_CASE("RestCalibration: mean of a still window; restart on a bump; Moved; Ti
   SUBCASE("settled criterion (DMP mode): a drifting window is not accepted") {
     c.config().timeoutS = 20.0f;
     c.start(0, 0.005f, true);
-    for (int i = 0; i < 2000; ++i) feed(0.02f + 0.01f * n.next());  // 1.2 deg/min
+    auto feedSettled = [&](float r) {  // as the DMP path of the driver does
+      feed(r);
+      c.checkSettled();
+    };
+    for (int i = 0; i < 2000; ++i) feedSettled(0.02f + 0.01f * n.next());  // 1.2 deg/min
     CHECK(c.running());
     CHECK(c.restarts() >= 2);
-    for (int i = 0; i < 2000 && c.running(); ++i) feed(0.003f + 0.01f * n.next());
+    for (int i = 0; i < 2000 && c.running(); ++i) feedSettled(0.003f + 0.01f * n.next());
     CHECK(c.status() == Status::Ok);
     CHECK(fabsf(c.biasDps() - 0.003f) < 0.002f);
     CHECK(c.residualDriftDpm() > 0.0f);
+  }
+  SUBCASE("settled (DMP mode) waits at least 60 s; without it (raw mode) a drifting window is accepted") {
+    c.config().timeoutS = 20.0f;
+    c.start(1000, 0.005f, true);
+    CHECK(c.poll(1000 + 59000000) == Status::Busy);
+    CHECK(c.poll(1000 + 60000000) == Status::Timeout);
+    c.start(0, 0.005f);
+    for (int i = 0; i < 800; ++i) feed(0.02f + 0.01f * n.next());
+    c.checkSettled();  // no effect: settled was not asked for
+    CHECK(c.status() == Status::Ok);
+    CHECK(c.restarts() == 0);
   }
   SUBCASE("abort") {
     c.start(0, 0.005f);

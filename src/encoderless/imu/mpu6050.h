@@ -141,10 +141,18 @@ class Mpu6050 {
   Status update(uint32_t nowUs) {
     now_ = nowUs;
     const Status s = step();
-    // A calibration also times out while the chip is down (no samples reach it); its part-filled
-    // block is then not the zero-rate update's.
-    if (cal_.running() && cal_.poll(nowUs) != Status::Busy) block_.clear();
-    if (calPending_ && cal_.status() == Status::Ok) applyCalibration();
+    if (calPending_) {
+      const Status c = cal_.poll(nowUs);  // Busy, Ok, Moved or Timeout (abortCalibration() ends it)
+      if (c != Status::Busy) {
+        calPending_ = false;
+        // A calibration also times out while the chip is down (no samples reach it); its
+        // part-filled block is then not the zero-rate update's.
+        if (c == Status::Ok)
+          applyCalibration();
+        else
+          block_.clear();
+      }
+    }
     return s;
   }
 
@@ -175,7 +183,8 @@ class Mpu6050 {
   void calibrateAtRest(uint32_t nowUs) {
     block_.clear();
     zupt_.resync();  // the block is the calibration's until it ends
-    cal_.start(nowUs, periodS_, dmp_ != nullptr);
+    cal_.start(nowUs, periodS_);
+    if (dmp_) dmp_(*this, 1, nullptr);  // DMP mode: a settled window only (requireSettled)
     calPending_ = true;
   }
   /// Busy while calibrating, then Ok, Moved (kept moving until the timeout), Timeout (no data or,
@@ -185,6 +194,7 @@ class Mpu6050 {
   void abortCalibration() {
     cal_.abort();
     block_.clear();
+    calPending_ = false;
   }
   /// Bias removed from the rate, deg/s (in DMP mode: the DMP's residual drift).
   float biasDps() const { return yaw_.biasDps(); }
@@ -232,9 +242,15 @@ class Mpu6050 {
 
   // The DMP code is reached only through this pointer, which beginDmp() sets: a sketch that never
   // calls beginDmp() does not instantiate (or pay flash for) the DMP loader and parser.
-  // done == nullptr: one loading step; else read and use `take` packets.
+  // done != nullptr: read and use `take` packets; else take 0: one loading step, 1: a calibration
+  // started.
   typedef Status (*DmpFn)(Mpu6050&, uint16_t take, uint16_t* done);
-  static Status dmpHook(Mpu6050& m, uint16_t take, uint16_t* done) { return done ? m.dmpRead(take, *done) : m.dmpStep(); }
+  static Status dmpHook(Mpu6050& m, uint16_t take, uint16_t* done) {
+    if (done) return m.dmpRead(take, *done);
+    if (take == 0) return m.dmpStep();
+    m.cal_.requireSettled();
+    return Status::Ok;
+  }
 
   ENCODERLESS_ALWAYS_INLINE Status step() {  // update()'s
     if (state_ == State::Off) return Status::NotStarted;
@@ -251,6 +267,7 @@ class Mpu6050 {
 
   // One deadline serves the settle and reset waits, the next configuration check and the back-off.
   ENCODERLESS_AVR_NOINLINE void deadlineIn(uint32_t us) { nextUs_ = now_ + us; }
+  ENCODERLESS_AVR_NOINLINE void checkConfigLater() { deadlineIn(uint32_t(cfg_.configCheckMs) * 1000u); }
   bool due() const { return reached(now_, nextUs_); }
 
   // --- bus access: every failure is counted and starts the back-off ---
@@ -346,8 +363,6 @@ class Mpu6050 {
     periodS_ = float(ticks) * 125e-6f;
     static_assert(kZuptBlockS == 0.5f, "4000 ticks of 125 us");
     halfSecond_ = uint16_t(4000u / ticks);  // zero-rate update block (kZuptBlockS)
-    const uint32_t a = uint32_t(cfg_.noDataTimeoutMs) * 1000u, b = 5u * periodUs();
-    noDataUs_ = a > b ? a : b;
   }
   ENCODERLESS_ALWAYS_INLINE uint32_t periodUs() const { return uint32_t(periodTicks_) * 125u; }
 
@@ -388,7 +403,7 @@ class Mpu6050 {
       fillGap(true);  // after a re-initialisation even the DMP lost its reference
     }
     state_ = State::Running;
-    deadlineIn(uint32_t(cfg_.configCheckMs) * 1000u);
+    checkConfigLater();
     fifoEmptyNow();  // the FIFO was just reset
   }
 
@@ -514,22 +529,26 @@ class Mpu6050 {
     if (s == Status::Ok) s = resetFifoCommand();
     if (s != Status::Ok) return s;
     havePrevYaw_ = false;
-    dmpGapS_ = 0.0f;
+    dmpGapUs_ = 0;
     startRunning();
     return Status::NoData;
   }
 
   // --- running ---
+  ENCODERLESS_ALWAYS_INLINE uint32_t noDataUs() const {
+    const uint32_t a = uint32_t(cfg_.noDataTimeoutMs) * 1000u, b = 5u * periodUs();
+    return a > b ? a : b;
+  }
+
   /// Accounts for the time since the last sample: integrated with the last rate (withRate), or,
   /// when the DMP kept running through it, left to the next packet's quaternion. Counted either way.
   ENCODERLESS_AVR_NOINLINE void fillGap(bool withRate) {
     const uint32_t gapUs = elapsedUs(now_, lastSampleHostUs_);
     lastSampleHostUs_ = now_;
-    const float gapS = float(gapUs) * 1e-6f;
     if (withRate)
-      yaw_.fillGap(gapS);
+      yaw_.fillGap(float(gapUs) * 1e-6f);
     else
-      dmpGapS_ += gapS;
+      dmpGapUs_ += gapUs;
     counts_.lostMs += (gapUs + 500u) / 1000u;
   }
 
@@ -559,7 +578,7 @@ class Mpu6050 {
     if (fifoSuspect_) return resetFifo();
     Status s;
     if (cfg_.configCheckMs && due()) {
-      deadlineIn(uint32_t(cfg_.configCheckMs) * 1000u);
+      checkConfigLater();
       bool intact = true;
       s = configIntact(intact);
       if (s != Status::Ok) return s;
@@ -570,7 +589,7 @@ class Mpu6050 {
     if (s != Status::Ok) return s;
     if (count == 0) {
       fifoEmptyNow();
-      return elapsedUs(now_, lastSampleHostUs_) > noDataUs_ ? reinit() : Status::NoData;
+      return elapsedUs(now_, lastSampleHostUs_) > noDataUs() ? reinit() : Status::NoData;
     }
     s = checkFifo(count);
     if (s != Status::Ok) return s;
@@ -720,13 +739,13 @@ class Mpu6050 {
     float delta = wrapDeg180(yaw - prevYawDeg_);
     prevYawDeg_ = yaw;
     ++counts_.samples;
-    if (dmpGapS_ > 0.0f) {
+    if (dmpGapUs_ > 0) {
       // Packets were lost: the rotation since the last one may exceed half a turn; the last rate
       // over the lost time picks the turn count.
-      const float dt = dmpGapS_ + periodS_;
+      const float dt = float(dmpGapUs_) * 1e-6f + periodS_;
       const float predicted = yaw_.rateDps() * dt;
       delta = predicted + wrapDeg180(delta - predicted);
-      dmpGapS_ = 0.0f;
+      dmpGapUs_ = 0;
       yaw_.addDelta(delta, dt);
       return Status::Ok;
     }
@@ -734,12 +753,12 @@ class Mpu6050 {
     if (c > 32767.0f) c = 32767.0f;
     if (c < -32767.0f) c = -32767.0f;
     restSample(int16_t(c));
+    cal_.checkSettled();
     yaw_.addDelta(delta, periodS_);
     return Status::Ok;
   }
 
   ENCODERLESS_ALWAYS_INLINE void applyCalibration() {
-    calPending_ = false;
     // The accepted window was integrated with the old bias while the robot was still: take that
     // error back out of the yaw.
     const float bias = cal_.biasDps();
@@ -766,7 +785,6 @@ class Mpu6050 {
   float periodS_ = 0.005f;
   uint16_t periodTicks_ = 40;
   uint16_t halfSecond_ = 100;  // samples per kZuptBlockS
-  uint32_t noDataUs_ = 50000;  // no sample for this long: check the chip (noDataTimeoutMs, >= 5 periods)
   YawIntegrator yaw_;
   RateBlock block_;  // shared by the calibration and the zero-velocity update (never both at once)
   ZeroRateUpdate zupt_;
@@ -787,7 +805,7 @@ class Mpu6050 {
   uint16_t uploadPos_ = 0;
   DmpFirmware firmware_ = DmpFirmware::MotionApps20;
   float prevYawDeg_ = 0.0f;
-  float dmpGapS_ = 0.0f;
+  uint32_t dmpGapUs_ = 0;  // host time of lost packets not yet in the yaw
 };
 
 }  // namespace encoderless

@@ -35,10 +35,9 @@ struct RateBlock {
   /// Mean rate (deg/s) and population variance ((deg/s)^2; may come out a rounding error below 0)
   /// of the block, with dpsPerCount deg/s per count; n must be > 0. The only float work of a block.
   ENCODERLESS_ALWAYS_INLINE void stats(float dpsPerCount, float& meanDps, float& varDps) const {
-    const float kn = dpsPerCount / float(n);
-    const float m = float(sum) * kn;  // deg/s above the reference
-    meanDps = m + float(ref) * dpsPerCount;
-    varDps = float(sumSq) * kn * dpsPerCount - m * m;
+    const float fn = float(n), m = float(sum) / fn;  // counts above the reference
+    meanDps = (m + float(ref)) * dpsPerCount;
+    varDps = (float(sumSq) / fn - m * m) * (dpsPerCount * dpsPerCount);
   }
 };
 

@@ -40,19 +40,31 @@ class RestCalibration {
   ENCODERLESS_ALWAYS_INLINE RestCalibrationConfig& config() { return cfg_; }
 
   /// Starts (or restarts) the procedure at host time nowUs. periodS: sensor time per sample (the
-  /// segment length in samples follows from it); settled (DMP mode): accept only a window whose mean
-  /// is within kRestSettledDps, and wait at least 60 s before timing out. Blocks on nothing.
+  /// segment length in samples follows from it); settled: requireSettled() too. Blocks on nothing.
   ENCODERLESS_ALWAYS_INLINE void start(uint32_t nowUs, float periodS, bool settled = false) {
-    float t = cfg_.timeoutS;
-    if (settled && t < 60.0f) t = 60.0f;
-    deadlineUs_ = nowUs + secondsToUs(t);
+    deadlineUs_ = nowUs + secondsToUs(cfg_.timeoutS);
     const int32_t len = int32_t(cfg_.windowS * (1.0f / float(kSegments)) / periodS + 0.5f);
     segLen_ = len < 1 ? 1 : len > 30000 ? 30000 : uint16_t(len);
-    settled_ = settled;
+    settled_ = false;
+    if (settled) requireSettled();
     status_ = Status::Busy;
     restarts_ = 0;
     sawMotion_ = false;
     segs_ = 0;
+  }
+  /// DMP mode, right after start(): accept only a window whose mean is within kRestSettledDps
+  /// (checkSettled() after each segment), and wait at least 60 s before timing out. Apart from
+  /// start() so that raw-gyro sketches do not link it.
+  void requireSettled() {
+    settled_ = true;
+    if (cfg_.timeoutS < 60.0f) deadlineUs_ += 60000000u - secondsToUs(cfg_.timeoutS);  // start + 60 s
+  }
+  /// After each addSegment() when settled is required: an accepted window whose mean is not within
+  /// kRestSettledDps is thrown away (status back to Busy).
+  void checkSettled() {
+    if (!settled_ || status_ != Status::Ok || magnitudeBits(biasDps()) <= bitsOf(kRestSettledDps)) return;
+    status_ = Status::Busy;
+    restart(false);
   }
   /// Stops a running procedure; status becomes Aborted.
   void abort() {
@@ -80,12 +92,7 @@ class RestCalibration {
       restart(true);
       return;
     }
-    if (segs_ < kSegments) return;
-    if (settled_ && magnitudeBits(biasDps()) > bitsOf(kRestSettledDps)) {
-      restart(false);
-      return;
-    }
-    status_ = Status::Ok;
+    if (segs_ == kSegments) status_ = Status::Ok;
   }
 
   /// Checks the timeout (host time). Returns Busy, Ok, Moved, Timeout or Aborted; NotStarted before start().

@@ -22,7 +22,7 @@ constexpr float kZuptTauS = 20.0f;      ///< time constant of the bias update, s
 class ZeroRateUpdate {
  public:
   /// The caller's word that nothing drives the robot. Setting it (again) restarts the settle time.
-  void setStationary(bool s) {
+  ENCODERLESS_ALWAYS_INLINE void setStationary(bool s) {
     if (s && !stationary_) resync();
     stationary_ = s;
   }
