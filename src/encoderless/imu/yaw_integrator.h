@@ -6,7 +6,9 @@
 #ifndef ENCODERLESS_IMU_YAW_INTEGRATOR_H
 #define ENCODERLESS_IMU_YAW_INTEGRATOR_H
 
+#include <stddef.h>
 #include <stdint.h>
+#include <string.h>
 
 #include "../core/numeric.h"
 
@@ -20,11 +22,8 @@ class YawIntegrator {
     lastDeg_ = 0.0f;
     lastS_ = 0.0f;
   }
-  /// Yaw 0 and no rate (stores only: no float conversion).
-  ENCODERLESS_ALWAYS_INLINE void reset() {
-    whole_ = 0;
-    frac_ = lastDeg_ = lastS_ = 0.0f;
-  }
+  /// Yaw 0 and no rate (one memset of the first four members: 0.0f is all zero bits).
+  ENCODERLESS_ALWAYS_INLINE void reset() { memset(this, 0, offsetof(YawIntegrator, biasDps_)); }
 
   /// Sets the yaw (deg) and keeps the rate, bias and scale.
   void setYawDeg(float yawDeg) {
@@ -73,12 +72,13 @@ class YawIntegrator {
     }
   }
 
+  // reset() clears the members before biasDps_.
   int32_t whole_ = 0;
   float frac_ = 0.0f;
-  float biasDps_ = 0.0f;
-  float scale_ = 1.0f;
   float lastDeg_ = 0.0f;
   float lastS_ = 0.0f;
+  float biasDps_ = 0.0f;
+  float scale_ = 1.0f;
 };
 
 }  // namespace encoderless
