@@ -16,6 +16,7 @@ struct ToyRobot {
   float cmPerRad = 9.0f;
   float maxYawDps = 120.0f;
   float lagS = 0.08f;
+  float yawGain = 1.0f;  // the yaw rate the robot gives for the one asked (below 1: weak motors)
   bool wheelsBlocked = false;
   float cmdSpeed = 0, cmdYaw = 0, speed = 0, yawRate = 0;
   double x = 0, y = 0, yawDeg = 0, pathCm = 0;
@@ -43,7 +44,7 @@ struct ToyRobot {
   void step(double dt) {
     const double a = dt / (lagS + dt);
     speed += float((cmdSpeed - speed) * a);
-    yawRate += float((cmdYaw - yawRate) * a);
+    yawRate += float((cmdYaw * yawGain - yawRate) * a);
     if (wheelsBlocked) speed = yawRate = 0;
     yawDeg += yawRate * dt;
     const double h = yawDeg * 3.14159265358979 / 180.0;
@@ -288,4 +289,109 @@ TEST_CASE("a square is one queued command: its segments are made as it runs, and
   CHECK(r.robot.yawDeg == doctest::Approx(-360.0 + 45.0).epsilon(0.01));
   CHECK(hypot(r.robot.x, r.robot.y) < 0.5);
   CHECK(r.planner.queued() == 0);
+}
+
+TEST_CASE("control steps come once a whole period has passed, to the us, as elapsedS() counts it; stepDue() says when") {
+  struct Case {
+    float periodS;
+    bool viaSetConfig;
+  };
+  for (const Case& c : {Case{0.01f, false}, Case{0.01f, true}, Case{0.0123f, true}, Case{0.005f, true}, Case{0.0f, true}}) {
+    CAPTURE(c.periodS);
+    Rig r;
+    if (c.viaSetConfig) {
+      PlannerConfig pc;
+      pc.controlPeriodS = c.periodS;
+      r.planner.setConfig(pc);
+    }
+    REQUIRE(r.planner.config().controlPeriodS == c.periodS);
+    uint32_t first = 0;  // the first us count that elapsedS() does not see as shorter than the period
+    while (elapsedS(first, 0) < c.periodS) ++first;
+    REQUIRE(r.planner.straight(20.0f, 5.0f) == Status::Ok);
+    const uint32_t t0 = r.now;  // the Rig began the planner here
+    const int drives0 = r.robot.drives;
+    if (first > 0) {
+      CHECK_FALSE(r.planner.stepDue(t0 + first - 1));
+      CHECK(r.planner.update(t0 + first - 1, 0.0f) == Status::Busy);
+      CHECK(r.robot.drives == drives0);
+    }
+    CHECK(r.planner.stepDue(t0 + first));
+    CHECK(r.planner.update(t0 + first, 0.0f) == Status::Busy);
+    CHECK(r.robot.drives == drives0 + 1);
+    CHECK(r.planner.stepDue(t0 + 2 * first));
+    if (first > 0) CHECK_FALSE(r.planner.stepDue(t0 + 2 * first - 1));
+  }
+}
+
+TEST_CASE("a new speed model takes effect at the next step, also at cruise speed") {
+  Rig r;
+  REQUIRE(r.planner.straight(100.0f, 5.0f) == Status::Ok);
+  for (int i = 0; i < 200; ++i) {  // 1 s: at cruise, the same command at every step
+    r.robot.step(0.005);
+    r.now += 5000;
+    REQUIRE(r.planner.update(r.now, float(r.robot.yawDeg)) == Status::Busy);
+  }
+  CHECK(r.robot.cmdSpeed / r.robot.cmPerRad == doctest::Approx(5.0f / 9.0f));
+  r.planner.setSpeedModel(SpeedModel::ideal(4.5f));
+  r.now += 10000;
+  REQUIRE(r.planner.update(r.now, float(r.robot.yawDeg)) == Status::Busy);
+  CHECK(r.robot.cmdSpeed / r.robot.cmPerRad == doctest::Approx(5.0f / 4.5f));
+}
+
+TEST_CASE("an in-place turn covers no distance, whatever the two directions' speeds") {
+  Rig r;
+  SpeedModel m;  // backward slower than forward: the wheels' mean speed would not be 0
+  REQUIRE(m.addPoint(false, 1.0f, 9.0f) == Status::Ok);
+  REQUIRE(m.addPoint(true, 1.0f, 7.0f) == Status::Ok);
+  r.planner.setSpeedModel(m);
+  REQUIRE(r.planner.turn(90.0f) == Status::Ok);
+  int turning = 0;
+  Status s = Status::Busy;
+  for (int i = 0; i < 4000 && s == Status::Busy; ++i) {
+    r.robot.step(0.005);
+    r.now += 5000;
+    s = r.planner.update(r.now, float(r.robot.yawDeg));
+    if (r.planner.currentSegment() != SegmentKind::Turn) continue;
+    ++turning;
+    CHECK(r.planner.commandedSpeedCmS() == 0.0f);
+    CHECK(r.planner.segmentDistanceCm() == 0.0f);
+  }
+  CHECK(s == Status::Ok);
+  CHECK(turning > 50);
+  CHECK(r.robot.yawDeg == doctest::Approx(90.0).epsilon(0.02));
+}
+
+TEST_CASE("a square's sides and its turns each time out on their own limit") {
+  {  // no speed model: a side's distance never grows
+    Rig r;
+    r.planner.setSpeedModel(SpeedModel());
+    REQUIRE(r.planner.square(10.0f, 5.0f) == Status::Ok);
+    const uint32_t t0 = r.now;
+    CHECK(r.run(60) == Status::Timeout);
+    const float expected = 2.0f * (10.0f / 5.0f + 5.0f / 10.0f) + 3.0f;
+    CHECK(elapsedS(r.now, t0) == doctest::Approx(expected).epsilon(0.02));
+  }
+  {  // the robot turns at a twentieth of the rate asked: slowly, not stalled
+    Rig r;
+    r.robot.yawGain = 0.05f;
+    REQUIRE(r.planner.square(10.0f, 5.0f) == Status::Ok);
+    uint32_t turnStart = 0;
+    bool turning = false;
+    Status s = Status::Busy;
+    for (int i = 0; i < 20000 && s == Status::Busy; ++i) {
+      r.robot.step(0.005);
+      r.now += 5000;
+      s = r.planner.update(r.now, float(r.robot.yawDeg));
+      if (!turning && r.planner.currentSegment() == SegmentKind::Turn) {
+        turning = true;
+        turnStart = r.now;
+      }
+    }
+    CHECK(s == Status::Timeout);
+    REQUIRE(turning);
+    CHECK(r.robot.x == doctest::Approx(10.0).epsilon(0.03));  // the first side was driven
+    // half the toy's 120 deg/s limit for 90 deg, plus a second to settle; factor 2, margin 3 s
+    const float expected = 2.0f * (90.0f / 60.0f + 1.0f) + 3.0f;
+    CHECK(elapsedS(r.now, turnStart) == doctest::Approx(expected).epsilon(0.02));
+  }
 }

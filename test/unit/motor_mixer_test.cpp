@@ -1,6 +1,8 @@
 #include <doctest/doctest.h>
 #include <math.h>
 
+#include <initializer_list>
+
 #include "encoderless/motor/mixer.h"
 
 using namespace encoderless;
@@ -54,6 +56,19 @@ TEST_CASE("pure turn: each wheel gives half of the yaw rate (omega = omegaL + om
   CHECK(m.rightRadS == doctest::Approx(m.leftRadS));
   CHECK((m.leftRadS + m.rightRadS) * kDegPerRadF == doctest::Approx(60.0f));
   CHECK(m.yawRateDps == doctest::Approx(60.0f));
+}
+
+TEST_CASE("a yaw rate inside the limits is delivered as asked, to the bit") {
+  const ServoMap l = makeMap(1.2f, -1.1f), r = makeMap(1.3f, -1.0f);
+  for (float dps : {37.3f, -12.9f, 0.0f, -0.0f, 68.7f, -57.2f}) {
+    const MixResult m = mixRates(l, r, 0.3f, dps);
+    CHECK_FALSE(m.yawSaturated);
+    CHECK(m.yawRateDps == dps);
+  }
+  // just past the tighter limit on each side: clamped, to that limit
+  CHECK(mixRates(l, r, 0.0f, 2.0f * 1.2f * kDegPerRadF * 1.001f).yawSaturated);
+  CHECK(mixRates(l, r, 0.0f, -2.0f * 1.0f * kDegPerRadF * 1.001f).rightRadS == -1.0f);
+  CHECK_FALSE(mixRates(l, r, 0.0f, -2.0f * 1.0f * kDegPerRadF * 0.999f).yawSaturated);
 }
 
 TEST_CASE("a yaw rate beyond both wheels' linear regions is clamped and reported") {
@@ -114,7 +129,12 @@ TEST_CASE("the mixer writes pulses through the servo seam and stops pulses for z
   mixer.drive(0.5f, 0.0f);  // no maps yet
   CHECK_FALSE(ls.active());
   CHECK_FALSE(rs.active());
+  CHECK(mixer.maxYawRateDps() == 0.0f);
+  mixer.setMaps(makeMap(1.2f, -1.1f), makeMap(1.3f, -1.0f));
+  CHECK(mixer.maxYawRateDps() == maxYawRateDps(mixer.leftMap(), mixer.rightMap()));  // kept by setMaps()
+  CHECK(mixer.maxYawRateDps() == doctest::Approx(2.0f * kDegPerRadF));
   mixer.setMaps(makeMap(1.2f, -1.1f), makeMap(1.2f, -1.1f));
+  CHECK(mixer.maxYawRateDps() == doctest::Approx(2.2f * kDegPerRadF));
   const MixResult m = mixer.drive(0.55f, 0.0f);
   CHECK_FALSE(m.saturated());
   CHECK(ls.active());

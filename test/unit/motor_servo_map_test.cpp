@@ -120,3 +120,24 @@ TEST_CASE("the thesis's two-point line puts the zero at the x-intercept") {
   CHECK_FALSE(ServoMap::lineThrough(1435.0f, 1.3f, 1300.0f, 1.2f).valid());
   CHECK_FALSE(ServoMap::lineThrough(1300.0f, 0.15f, 1300.0f, 1.2f).valid());
 }
+
+TEST_CASE("a pulse is the line's zero + omega x (us per rad/s), rounded to whole us, over the whole line") {
+  // The map keeps zero + 0.5 and the slope's inverse; the pulses must be those of the plain
+  // formula, rounded once, for fractional zero pulses too.
+  ServoMap m;
+  const ServoDirection pos = {1446.37f, 1297.8f, 1.234f};
+  const ServoDirection neg = {1503.61f, 1661.2f, -1.071f};
+  REQUIRE(isOk(m.set(pos, neg)));
+  int checked = 0;
+  for (const ServoDirection* d : {&pos, &neg}) {
+    const float usPerRadS = (d->topPulseUs - d->zeroPulseUs) / d->topRateRadS;
+    for (int i = 4; i <= 4000; ++i) {  // from just past the stop threshold (0.001 rad/s)
+      const float w = d->topRateRadS * float(i) / 4000.0f;
+      const ServoCommand c = m.toPulse(w);
+      REQUIRE_FALSE(c.stop);
+      CHECK(c.pulseUs == uint16_t(d->zeroPulseUs + w * usPerRadS + 0.5f));
+      ++checked;
+    }
+  }
+  CHECK(checked == 2 * 3997);
+}

@@ -63,16 +63,22 @@ class MotionPlanner {
 
   constexpr explicit MotionPlanner(Motors& motors) : st_(), motors_(motors), q_() {}
 
-  void setSpeedModel(const SpeedModel& m) { speed_ = m; }
+  void setSpeedModel(const SpeedModel& m) {
+    speed_ = m;
+    st_.cacheSpeedCmS = st_.cacheCommandRadS = 0.0f;  // 0 -> 0 holds for every model
+  }
   const SpeedModel& speedModel() const { return speed_; }
   /// Heading PID gains (error in deg, output in deg/s), e.g. from the auto-tuner.
   void setHeadingGains(const PidGains& g) { pid_.setGains(g); }
   const PidGains& headingGains() const { return pid_.gains(); }
-  /// A non-positive accelCmS2 means no ramps (stored as 1e6 cm/s^2), a negative rateFilterS none.
+  /// A non-positive accelCmS2 means no ramps (stored as 1e6 cm/s^2), a negative rateFilterS none,
+  /// a negative (or NaN) controlPeriodS a control step at every update.
   void setConfig(const PlannerConfig& c) {
     cfg_ = c;
     if (!(cfg_.accelCmS2 > 0.0f)) cfg_.accelCmS2 = 1e6f;
     if (!(cfg_.rateFilterS > 0.0f)) cfg_.rateFilterS = 0.0f;
+    if (!(cfg_.controlPeriodS > 0.0f)) cfg_.controlPeriodS = 0.0f;
+    periodUs_ = firstStepUs(cfg_.controlPeriodS);
   }
   const PlannerConfig& config() const { return cfg_; }
 
@@ -128,71 +134,21 @@ class MotionPlanner {
   /// continuous yaw (deg). Returns Busy while moving, Ok when idle, and Timeout or Stalled when a
   /// segment failed (the queue is then emptied, motors stopped, and the status kept until the next
   /// command). Never blocks.
-  ENCODERLESS_PLANNER_NOCLONE Status update(uint32_t nowUs, float yawDeg) {
+  ENCODERLESS_ALWAYS_INLINE Status update(uint32_t nowUs, float yawDeg) {
     if (!st_.begun) begin(nowUs, yawDeg);
-    const float dtS = elapsedS(nowUs, st_.lastUs);
-    if (orderedLess(dtS, cfg_.controlPeriodS)) return isDone() ? st_.status : Status::Busy;
-    if (nowUs != st_.lastUs) {
-      // Low-pass of the rate dYaw/dt with time constant tau, one division: the yaw is continuous,
-      // so the plain difference is the rotation.
-      const float dYaw = yawDeg - st_.lastYaw;
-      st_.rateDps += (dYaw - st_.rateDps * dtS) / (cfg_.rateFilterS + dtS);
-      // What the wheels were given since the last update moved the robot (ramps included).
-      st_.doneCm += absOf(st_.lastSpeedCmS) * dtS;
-    }
-    st_.lastUs = nowUs;
-    st_.lastYaw = yawDeg;
-
-    if (!st_.running && !startNext(nowUs)) return st_.status;
-    const SegmentKind k = st_.seg.kind;
-    const bool timed = k == SegmentKind::Drive || k == SegmentKind::Pause;  // ends when its time is up
-    // limitUs is a drive's or pause's duration (0: a drive until stop()), the others' timeout.
-    if (elapsedUs(nowUs, st_.segStartUs) >= st_.limitUs && (st_.limitUs != 0 || k != SegmentKind::Drive)) {
-      if (timed) return finish();
-      return fail(Status::Timeout);
-    }
-
-    float v = 0.0f, feedForwardDps = 0.0f;  // path speed (signed, cm/s) and yaw feed-forward
-    float pidTarget = st_.currentTarget;
-    if (k == SegmentKind::Turn) {
-      // The yaw is continuous, so the rotation still to go is the plain difference: turn(270)
-      // turns 270 deg CCW and turn(360) a full circle, where a wrapped error would take the short
-      // way or see nothing to do. The PID gets a target at most 170 deg ahead.
-      const float togo = st_.currentTarget - yawDeg;
-      const float err = absOf(togo), rate = absOf(st_.rateDps);
-      // One timer: settling (near the goal) and stalling (far from it) never count at once.
-      // (Magnitudes and times: compared as integers, see orderedLess in core/numeric.h.)
-      const bool settling = orderedLess(err, cfg_.turnToleranceDeg) && orderedLess(rate, cfg_.turnRateToleranceDps);
-      const bool stalling = orderedLess(cfg_.stallErrorDeg, err) && orderedLess(rate, cfg_.stallRateDps);
-      if (!(settling || stalling) || settling != st_.holdSettle) st_.holdS = 0.0f;
-      st_.holdSettle = settling;
-      if (settling || stalling) {
-        st_.holdS += dtS;
-        if (!orderedLess(st_.holdS, settling ? cfg_.turnSettleS : cfg_.stallTimeS)) return settling ? finish() : fail(Status::Stalled);
-      }
-      pidTarget = yawDeg + clamp(togo, -170.0f, 170.0f);
-    } else if (k == SegmentKind::Pause) {
-      return Status::Busy;
-    } else {
-      // Straight, Arc and Drive share one path: a drive is a path with no end (it starts from
-      // rest, after a halt, so its ramp is the same ramp in) whose heading moves with time.
-      const bool drive = timed;
-      const float remainingCm = drive ? 3e38f : absOf(st_.seg.distanceCm) - st_.doneCm;
-      v = rampSpeed(dtS, remainingCm);
-      // End when the next step would pass the goal by more than it falls short now.
-      if (!orderedLess(0.5f * v * dtS, remainingCm)) return finish();
-      const float progress = drive ? elapsedS(nowUs, st_.segStartUs) : st_.doneCm;  // s or cm
-      st_.currentTarget = st_.targetDeg + st_.headingRate * progress;
-      feedForwardDps = drive ? st_.headingRate : st_.headingRate * v;
-      v = __builtin_copysignf(v, drive ? st_.seg.speedCmS : st_.seg.distanceCm);
-      pidTarget = st_.currentTarget;
-    }
-    command(v, feedForwardDps, dtS, yawDeg, pidTarget);
-    return Status::Busy;
+    // Between control steps: one integer comparison (periodUs_ is the first whole µs count that
+    // elapsedS() does not see as shorter than the period), inlined into the caller.
+    if (elapsedUs(nowUs, st_.lastUs) < periodUs_) return isDone() ? st_.status : Status::Busy;
+    return step(nowUs, yawDeg);
   }
 
   /// Nothing running and nothing queued.
   bool isDone() const { return !st_.running && count_ == 0; }
+  /// update() at nowUs would run a control step (a period has passed since the last); otherwise it
+  /// returns at once. For a caller that spreads other work (sensor reads) over the calls between
+  /// steps. (Before the first update() the planner begins there, and a step follows only with a
+  /// control period of 0.)
+  bool stepDue(uint32_t nowUs) const { return st_.begun ? elapsedUs(nowUs, st_.lastUs) >= periodUs_ : periodUs_ == 0; }
   /// Result so far: Busy, Ok, or the failure of the last segment that failed.
   Status status() const { return st_.running ? Status::Busy : st_.status; }
   SegmentKind currentSegment() const { return st_.running ? st_.seg.kind : SegmentKind::None; }
@@ -259,10 +215,79 @@ class MotionPlanner {
     return true;
   }
 
+  // One control step (update() without the gate). Not inlined into the caller: there every
+  // member access would be to an absolute address, 4 bytes of code per byte moved; through `this`
+  // the sketch is ~700 B smaller on AVR.
+  __attribute__((noinline)) ENCODERLESS_PLANNER_NOCLONE Status step(uint32_t nowUs, float yawDeg) {
+    const float dtS = elapsedS(nowUs, st_.lastUs);
+    if (nowUs != st_.lastUs) {
+      // Low-pass of the rate dYaw/dt with time constant tau, one division: the yaw is continuous,
+      // so the plain difference is the rotation.
+      const float dYaw = yawDeg - st_.lastYaw;
+      st_.rateDps += (dYaw - st_.rateDps * dtS) / (cfg_.rateFilterS + dtS);
+      // What the wheels were given since the last update moved the robot (ramps included).
+      st_.doneCm += absOf(st_.lastSpeedCmS) * dtS;
+    }
+    st_.lastUs = nowUs;
+    st_.lastYaw = yawDeg;
+
+    if (!st_.running && !startNext(nowUs)) return st_.status;
+    const SegmentKind k = st_.seg.kind;
+    const bool timed = k == SegmentKind::Drive || k == SegmentKind::Pause;  // ends when its time is up
+    // limitUs is a drive's or pause's duration (0: a drive until stop()), the others' timeout.
+    if (elapsedUs(nowUs, st_.segStartUs) >= st_.limitUs && (st_.limitUs != 0 || k != SegmentKind::Drive)) {
+      if (timed) return finish();
+      return fail(Status::Timeout);
+    }
+
+    float v = 0.0f, feedForwardDps = 0.0f;  // path speed (signed, cm/s) and yaw feed-forward
+    float pidTarget = st_.currentTarget;
+    if (k == SegmentKind::Turn) {
+      // The yaw is continuous, so the rotation still to go is the plain difference: turn(270)
+      // turns 270 deg CCW and turn(360) a full circle, where a wrapped error would take the short
+      // way or see nothing to do. The PID gets a target at most 170 deg ahead.
+      const float togo = st_.currentTarget - yawDeg;
+      const float err = absOf(togo), rate = absOf(st_.rateDps);
+      // One timer: settling (near the goal) and stalling (far from it) never count at once.
+      // (Magnitudes and times: compared as integers, see orderedLess in core/numeric.h.)
+      const bool settling = orderedLess(err, cfg_.turnToleranceDeg) && orderedLess(rate, cfg_.turnRateToleranceDps);
+      const bool stalling = orderedLess(cfg_.stallErrorDeg, err) && orderedLess(rate, cfg_.stallRateDps);
+      if (!(settling || stalling) || settling != st_.holdSettle) st_.holdS = 0.0f;
+      st_.holdSettle = settling;
+      if (settling || stalling) {
+        st_.holdS += dtS;
+        if (!orderedLess(st_.holdS, settling ? cfg_.turnSettleS : cfg_.stallTimeS)) return settling ? finish() : fail(Status::Stalled);
+      }
+      pidTarget = yawDeg + clamp(togo, -170.0f, 170.0f);
+    } else if (k == SegmentKind::Pause) {
+      return Status::Busy;
+    } else {
+      // Straight, Arc and Drive share one path: a drive is a path with no end (it starts from
+      // rest, after a halt, so its ramp is the same ramp in) whose heading moves with time.
+      const bool drive = timed;
+      const float remainingCm = drive ? 3e38f : absOf(st_.seg.distanceCm) - st_.doneCm;
+      v = rampSpeed(dtS, remainingCm);
+      // End when the next step would pass the goal by more than it falls short now:
+      // 0.5 v dt >= remaining, doubled on both sides (exact: a factor of 2 only shifts exponents).
+      if (!orderedLess(v * dtS, remainingCm + remainingCm)) return finish();
+      // A straight's (and a straight drive's) target stays where it started: no arithmetic.
+      if (magnitudeBits(st_.headingRate) != 0) {
+        const float progress = drive ? elapsedS(nowUs, st_.segStartUs) : st_.doneCm;  // s or cm
+        st_.currentTarget = st_.targetDeg + st_.headingRate * progress;
+        feedForwardDps = drive ? st_.headingRate : st_.headingRate * v;
+      }
+      v = __builtin_copysignf(v, drive ? st_.seg.speedCmS : st_.seg.distanceCm);
+      pidTarget = st_.currentTarget;
+    }
+    command(v, feedForwardDps, dtS, yawDeg, pidTarget);
+    return Status::Busy;
+  }
+
   ENCODERLESS_PLANNER_NOCLONE bool startNext(uint32_t nowUs) {
     Segment s;
     if (!peek(s)) return false;
-    if (--q_[head_].left == 0) {
+    Entry& e = q_[head_];
+    if (--e.left == 0) {
       head_ = slot(1);
       --count_;
     }
@@ -277,38 +302,48 @@ class MotionPlanner {
     const SegmentKind k = s.kind;
     // A turn aims at its end from the start; a path's target moves along it from targetDeg.
     st_.currentTarget = st_.targetDeg + (k == SegmentKind::Turn ? s.headingDeltaDeg : 0.0f);
-    const float total = absOf(s.distanceCm);
-    // (A path of length 0 ends at its first update, before its rate is used.)
-    st_.headingRate = k == SegmentKind::Drive ? s.yawRateDps : (isPath(k) ? s.headingDeltaDeg / total : 0.0f);
+    // (A path of length 0 ends at its first update, before its rate is used; a straight's rate is
+    // 0 with no division.)
+    st_.headingRate = k == SegmentKind::Drive ? s.yawRateDps
+                      : (isPath(k) && magnitudeBits(s.headingDeltaDeg) != 0 ? s.headingDeltaDeg / absOf(s.distanceCm) : 0.0f);
+    const float v = absOf(s.speedCmS);
+    st_.halfSpeedSq = 0.5f * v * v;
+    // The heading PID's output limit: the configured turn-rate limit if set and below what the
+    // motors give, else theirs.
     const float m = motors_.maxYawRateDps();
     const float lim = cfg_.turnRateLimitDps;
     const float limit = floatBits(lim) > 0 && orderedLess(lim, m) ? lim : m;
     pid_.reset();
     pid_.setOutputLimit(limit);
-    // Timeout = factor x the time the segment should take + a margin. A turn's own part is at
-    // half the rate limit plus a second to settle; an arc's turning counts the same way.
     float limitS = s.durationS;  // Drive (0: until stop()), Pause
     if (k == SegmentKind::Pause) halt();
     if (k != SegmentKind::Drive && k != SegmentKind::Pause) {
-      const float v = s.speedCmS;  // 0 for a turn, whose distance is 0 too
-      // (The ramp never makes a path faster than asked, so its own speed sets the time.)
-      const float expectS = total / orderedMax(v, 0.01f) + v / cfg_.accelCmS2 +
-                            absOf(s.headingDeltaDeg) / orderedMax(0.5f * limit, 1.0f) + (k == SegmentKind::Turn ? 1.0f : 0.0f);
+      // Timeout = factor x the time the segment should take + a margin. A turn's own part is at
+      // half the rate limit plus a second to settle; an arc's turning counts the same way. (The
+      // ramp never makes a path faster than asked, so its own speed sets the time.) A part a
+      // segment does not have (a straight's turning, a turn's distance and speed) costs no division.
+      float expectS = k == SegmentKind::Turn ? 1.0f : 0.0f;
+      if (magnitudeBits(s.distanceCm) != 0) expectS += absOf(s.distanceCm) / orderedMax(v, 0.01f) + v / cfg_.accelCmS2;
+      if (magnitudeBits(s.headingDeltaDeg) != 0) expectS += absOf(s.headingDeltaDeg) / orderedMax(0.5f * limit, 1.0f);
       limitS = cfg_.timeoutFactor * expectS + cfg_.timeoutMarginS;
     }
     st_.limitUs = secondsToUs(orderedMin(limitS, 4000.0f));  // within uint32_t microseconds
     return true;
   }
 
-  // Speed along a ramp in, cruise and ramp out to the end of the remaining distance. The square
-  // root is only taken on the ramp out.
+  // Speed along a ramp in, cruise and ramp out to the end of the remaining distance, never below
+  // the minimum speed. Per step one multiply for the ramp out (a r < v^2 / 2 is 2 a r < v^2
+  // exactly), whose square root is only taken on it, and at speed (the last step as fast as v or
+  // faster) none for the ramp in: the sum could only be larger.
   ENCODERLESS_PLANNER_NOCLONE float rampSpeed(float dtS, float remainingCm) const {
     const float a = cfg_.accelCmS2;
-    float v = absOf(st_.seg.speedCmS);  // a drive's is signed
-    const float room = 2.0f * a * orderedMax(remainingCm, 0.0f);
-    if (orderedLess(room, v * v)) v = sqrtf(room);
-    v = orderedMax(v, orderedMin(cfg_.minSpeedCmS, absOf(st_.seg.speedCmS)));
-    return orderedMin(v, absOf(st_.speedCmS) + a * dtS);
+    const float target = absOf(st_.seg.speedCmS);  // a drive's is signed
+    float v = target;
+    const float ar = a * orderedMax(remainingCm, 0.0f);
+    if (orderedLess(ar, st_.halfSpeedSq)) v = sqrtf(ar + ar);
+    v = orderedMax(v, orderedMin(cfg_.minSpeedCmS, target));
+    const float last = absOf(st_.speedCmS);
+    return orderedLess(last, v) ? orderedMin(v, last + a * dtS) : v;
   }
 
   // Heading PID plus feed-forward. What gets integrated is the speed of what the mixer actually
@@ -316,13 +351,23 @@ class MotionPlanner {
   // robot moves at the mean of its wheels. While turning, the wheels run at c - y and c + y, and on
   // a curved servo response their mean speed is not the speed at c (5 % off on a 30 cm circle with
   // the GNBot's measured curve), so integrating speedCmS(c) would misjudge every arc.
+  //
+  // The speed's command is kept from the last step: at cruise it does not change. With no speed
+  // asked (a turn, a drive on the spot) the robot is taken to stand: nothing uses a turn's
+  // distance, and it saves the two lookups.
   ENCODERLESS_PLANNER_NOCLONE void command(float signedSpeedCmS, float feedForwardDps, float dtS, float yawDeg, float pidTargetDeg) {
     const float corr = pid_.updateHeading(pidTargetDeg, yawDeg, dtS, st_.lastSaturated);
-    const MixResult m = motors_.drive(speed_.commandRadS(signedSpeedCmS), feedForwardDps + corr);
+    if (floatBits(signedSpeedCmS) != floatBits(st_.cacheSpeedCmS)) {
+      st_.cacheSpeedCmS = signedSpeedCmS;
+      st_.cacheCommandRadS = speed_.commandRadS(signedSpeedCmS);
+    }
+    const MixResult m = motors_.drive(st_.cacheCommandRadS, feedForwardDps + corr);
     st_.lastSaturated = m.yawSaturated;
     st_.speedCmS = signedSpeedCmS;
     // The left wheel rolls forward for a negative contribution (mixer: left = y - c, right = y + c).
-    st_.lastSpeedCmS = 0.5f * (speed_.speedCmS(-m.leftRadS) + speed_.speedCmS(m.rightRadS));
+    st_.lastSpeedCmS = magnitudeBits(signedSpeedCmS) == 0
+                           ? 0.0f
+                           : 0.5f * (speed_.speedCmS(-m.leftRadS) + speed_.speedCmS(m.rightRadS));
   }
 
   // Motors off, nothing rolling.
@@ -366,6 +411,8 @@ class MotionPlanner {
     float doneCm, speedCmS, lastSpeedCmS;                        // cm, cm/s
     Status status;
     bool running, begun, lastSaturated, carry, holdSettle;
+    float halfSpeedSq;  // (the segment's speed)^2 / 2, for the ramp out, cm^2/s^2
+    float cacheSpeedCmS, cacheCommandRadS;  // the speed model's command for that speed (0 -> 0)
   };
   State st_;
   Motors& motors_;
@@ -374,6 +421,17 @@ class MotionPlanner {
   PlannerConfig cfg_;
   Entry q_[kQueueSize];
   uint8_t head_ = 0, count_ = 0;
+  uint32_t periodUs_ = 10000;  // firstStepUs(PlannerConfig().controlPeriodS) (a unit test checks)
+
+  // The smallest whole µs count that elapsedS() does not see as shorter than periodS (>= 0): the
+  // gate between control steps as one integer comparison, equal to the float one it replaces.
+  static uint32_t firstStepUs(float periodS) {
+    uint32_t us = secondsToUs(orderedMin(periodS, 4000.0f));
+    // Within a few µs of the rounded product: a handful of passes at most.
+    while (us > 0 && !orderedLess(elapsedS(us - 1, 0), periodS)) --us;
+    while (orderedLess(elapsedS(us, 0), periodS)) ++us;
+    return us;
+  }
 };
 
 }  // namespace encoderless

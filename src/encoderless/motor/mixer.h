@@ -46,23 +46,28 @@ inline float maxForwardRadS(const ServoMap& left, const ServoMap& right, bool ba
                   : minOf(-left.maxNegativeRadS(), right.maxPositiveRadS());
 }
 
-/// Mix a forward wheel-rate command (rad/s, the thesis's per-wheel command; positive = forward)
-/// and a yaw rate (deg/s, CCW positive) into the two contributions, heading first. Non-finite
-/// inputs count as 0. Pure function: blocks on nothing, writes nothing.
-inline MixResult mixRates(const ServoMap& left, const ServoMap& right, float forwardRadS, float yawRateDps) {
-  MixResult m = {0.0f, 0.0f, 0.0f, 0.0f, 1.0f, false, false, false};
-  if (!left.valid() || !right.valid()) return m;
+namespace detail {
+// mixRates() into m, which the Mixer keeps: no copy of the result (22 bytes) per control step.
+inline void mixInto(MixResult& m, const ServoMap& left, const ServoMap& right, float forwardRadS, float yawRateDps) {
+  m = MixResult{0.0f, 0.0f, 0.0f, 0.0f, 1.0f, false, false, false};
+  if (!left.valid() || !right.valid()) return;
   m.valid = true;
   const float c = isFiniteF(forwardRadS) ? forwardRadS : 0.0f;
   const float lp = left.maxPositiveRadS(), ln = left.maxNegativeRadS();
   const float rp = right.maxPositiveRadS(), rn = right.maxNegativeRadS();
 
-  // Each wheel's share of the yaw rate, clamped to what both wheels can give.
-  float y = isFiniteF(yawRateDps) ? (0.5f * kRadPerDeg) * yawRateDps : 0.0f;
-  const float yHi = orderedMin(lp, rp), yLo = maxOf(ln, rn);
-  const float yc = clamp(y, yLo, yHi);
-  m.yawSaturated = yc != y;
-  y = yc;
+  // Each wheel's share of the yaw rate, clamped to what both wheels can give that way round (the
+  // smaller magnitude of the two limits): one integer comparison of magnitudes. Unclamped, the
+  // rate delivered is the rate asked for, with no round trip through rad/s.
+  if (!isFiniteF(yawRateDps)) yawRateDps = 0.0f;
+  float y = (0.5f * kRadPerDeg) * yawRateDps;
+  const float limit = __builtin_signbitf(y) ? orderedMin(-ln, -rn) : orderedMin(lp, rp);
+  m.yawRateDps = yawRateDps;
+  if (orderedLess(limit, absOf(y))) {
+    y = __builtin_copysignf(limit, y);
+    m.yawSaturated = true;
+    m.yawRateDps = (2.0f * kDegPerRad) * y;
+  }
 
   // The largest share s of the forward command c that still fits, left = y - s*c and right =
   // y + s*c: the wheel that c drives down keeps above its low limit, the other below its high one.
@@ -70,14 +75,24 @@ inline MixResult mixRates(const ServoMap& left, const ServoMap& right, float for
   const float a = absOf(c);
   // (Magnitudes: compared as integers, see orderedLess in core/numeric.h.)
   const float room = floatBits(c) > 0 ? orderedMin(y - ln, rp - y) : orderedMin(lp - y, y - rn);
+  float f = c;
   if (orderedLess(room, a)) {
     m.speedScale = orderedMax(room, 0.0f) / a;  // room < 0 cannot happen with y inside; guards rounding
     m.speedScaled = true;
+    f = m.speedScale * c;
   }
-  m.forwardRadS = m.speedScale * c;
-  m.yawRateDps = (2.0f * kDegPerRad) * y;
-  m.leftRadS = y - m.forwardRadS;
-  m.rightRadS = y + m.forwardRadS;
+  m.forwardRadS = f;
+  m.leftRadS = y - f;
+  m.rightRadS = y + f;
+}
+}  // namespace detail
+
+/// Mix a forward wheel-rate command (rad/s, the thesis's per-wheel command; positive = forward)
+/// and a yaw rate (deg/s, CCW positive) into the two contributions, heading first. Non-finite
+/// inputs count as 0. Pure function: blocks on nothing, writes nothing.
+inline MixResult mixRates(const ServoMap& left, const ServoMap& right, float forwardRadS, float yawRateDps) {
+  MixResult m;
+  detail::mixInto(m, left, right, forwardRadS, yawRateDps);
   return m;
 }
 
@@ -88,24 +103,26 @@ class Mixer {
  public:
   // last_ is what mixRates() gives for the default (invalid) maps, as a constant.
   constexpr Mixer(LeftServo& left, RightServo& right)
-      : left_(left), right_(right), last_{0.0f, 0.0f, 0.0f, 0.0f, 1.0f, false, false, false} {}
+      : left_(left), right_(right), last_{0.0f, 0.0f, 0.0f, 0.0f, 1.0f, false, false, false}, maxYawDps_(0.0f) {}
 
   /// Install the learned maps; until both are valid, drive() only stops the servos.
   void setMaps(const ServoMap& left, const ServoMap& right) {
     lmap_ = left;
     rmap_ = right;
+    maxYawDps_ = encoderless::maxYawRateDps(lmap_, rmap_);
   }
   const ServoMap& leftMap() const { return lmap_; }
   LeftServo& leftServo() { return left_; }
   RightServo& rightServo() { return right_; }
   const ServoMap& rightMap() const { return rmap_; }
-  /// See the free function: the heading PID's output limit (deg/s).
-  float maxYawRateDps() const { return encoderless::maxYawRateDps(lmap_, rmap_); }
+  /// See the free function: the heading PID's output limit (deg/s). Kept by setMaps(): the
+  /// planner asks at every segment start, and it takes four comparisons and two multiplies.
+  float maxYawRateDps() const { return maxYawDps_; }
 
   /// Command forward wheel rate (rad/s, positive = forward) and yaw rate (deg/s, CCW positive);
   /// writes both servos at once and returns what was commanded. Blocks on nothing.
   MixResult drive(float forwardRadS, float yawRateDps) {
-    last_ = mixRates(lmap_, rmap_, forwardRadS, yawRateDps);
+    detail::mixInto(last_, lmap_, rmap_, forwardRadS, yawRateDps);
     write();
     return last_;
   }
@@ -144,6 +161,7 @@ class Mixer {
   ServoMap lmap_;
   ServoMap rmap_;
   MixResult last_;
+  float maxYawDps_;
 };
 
 }  // namespace encoderless

@@ -27,9 +27,11 @@ struct ServoDirection {
 
   /// True when the line is usable: distinct pulses, a non-zero finite top rate.
   bool valid() const {
-    // NaN fails the comparisons; an infinity makes the product infinite.
+    // Magnitudes compared as integers (a NaN passes them, but makes the product NaN); an infinity
+    // makes the product infinite.
     const float span = topPulseUs - zeroPulseUs;
-    return absOf(span) >= 1.0f && absOf(topRateRadS) > kServoStopRateRadS && isFiniteF(span * topRateRadS);
+    return magnitudeBits(span) >= bitsOf(1.0f) && magnitudeBits(topRateRadS) > bitsOf(kServoStopRateRadS) &&
+           isFiniteF(span * topRateRadS);
   }
   /// Rate change per µs of pulse along the line (rad/s per µs, signed).
   float slopeRadSPerUs() const { return topRateRadS / (topPulseUs - zeroPulseUs); }
@@ -54,10 +56,15 @@ class ServoMap {
   Status set(const ServoDirection& positive, const ServoDirection& negative) {
     // Each line must rise away from the dead band (spans of opposite signs), and the bands' outer
     // sides must face away from each other: the positive line's zero lies on its own side.
+    // (Valid lines have finite spans of 1 µs or more and finite non-zero rates, and pulses are
+    // far from 0, so the sign tests are bit tests: sp * sn < 0 is a sign difference, and
+    // (zero+ - zero-) * sp >= 0 a difference of 0 or one of sp's sign.)
     const float sp = positive.topPulseUs - positive.zeroPulseUs;
     const float sn = negative.topPulseUs - negative.zeroPulseUs;
-    if (!positive.valid() || !negative.valid() || !(positive.topRateRadS > 0.0f) || !(negative.topRateRadS < 0.0f) ||
-        !(sp * sn < 0.0f) || !((positive.zeroPulseUs - negative.zeroPulseUs) * sp >= 0.0f))
+    const float gap = positive.zeroPulseUs - negative.zeroPulseUs;
+    if (!positive.valid() || !negative.valid() || __builtin_signbitf(positive.topRateRadS) ||
+        !__builtin_signbitf(negative.topRateRadS) || __builtin_signbitf(sp) == __builtin_signbitf(sn) ||
+        (magnitudeBits(gap) != 0 && __builtin_signbitf(gap) != __builtin_signbitf(sp)))
       return Status::InvalidArgument;
     positive_ = positive;
     negative_ = negative;
