@@ -301,7 +301,7 @@ class Mpu6050 {
     now_ = nowUs;
     state_ = State::Off;
     memset(&counts_, 0, sizeof(counts_));  // one call, not a store per field
-    backoff_ = needReinit_ = fifoSuspect_ = false;
+    backoff_ = needReinit_ = fifoSuspect_ = havePrevYaw_ = false;
     fresh_ = true;
     consecutiveFailures_ = 0;
     yaw_.reset();
@@ -559,7 +559,7 @@ class Mpu6050 {
     fifoSuspect_ = s != Status::Ok;  // if so, try again next time
     if (fifoSuspect_) return s;
     fifoEmptyNow();
-    fillGap(!dmp_ || !havePrevYaw_);
+    fillGap(!havePrevYaw_);  // (never set in raw mode)
     return Status::FifoOverflow;
   }
 

@@ -104,7 +104,7 @@ class RestCalibration {
   ENCODERLESS_ALWAYS_INLINE bool running() const { return status_ == Status::Busy; }
 
   /// Mean rate of the accepted window, deg/s (valid once status() is Ok).
-  ENCODERLESS_AVR_NOINLINE float biasDps() const {
+  ENCODERLESS_ALWAYS_INLINE float biasDps() const {
     float sum = 0.0f;
     for (uint8_t i = 0; i < kSegments; ++i) sum += means_[i];
     return sum * (1.0f / float(kSegments));

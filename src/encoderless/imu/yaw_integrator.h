@@ -44,7 +44,7 @@ class YawIntegrator {
 
   /// Integrates dtS seconds for which no samples exist with the last corrected rate.
   ENCODERLESS_ALWAYS_INLINE void fillGap(float dtS) {
-    if (dtS > 0.0f) accumulate(rateDps() * dtS);
+    if (floatBits(dtS) > 0) accumulate(rateDps() * dtS);
   }
 
   /// Adds a correction in degrees (e.g. after a bias estimate improved for a window already integrated).
@@ -53,7 +53,7 @@ class YawIntegrator {
   /// Continuous yaw, degrees, CCW positive.
   ENCODERLESS_ALWAYS_INLINE float yawDeg() const { return float(whole_) + frac_; }
   /// Corrected yaw rate of the last increment, deg/s (0 before one). Divides only when asked.
-  ENCODERLESS_AVR_NOINLINE float rateDps() const { return lastS_ > 0.0f ? lastDeg_ / lastS_ : 0.0f; }
+  ENCODERLESS_AVR_NOINLINE float rateDps() const { return floatBits(lastS_) > 0 ? lastDeg_ / lastS_ : 0.0f; }
 
   ENCODERLESS_ALWAYS_INLINE void setBiasDps(float b) { biasDps_ = b; }
   ENCODERLESS_ALWAYS_INLINE float biasDps() const { return biasDps_; }
