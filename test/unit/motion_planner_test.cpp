@@ -215,6 +215,19 @@ TEST_CASE("a segment that cannot progress times out instead of hanging") {
   CHECK(elapsedS(r.now, t0) == doctest::Approx(expected).epsilon(0.02));
 }
 
+TEST_CASE("a timeout counts the configured acceleration's ramp") {
+  Rig r;
+  PlannerConfig c;
+  c.accelCmS2 = 1.25f;  // a slow ramp: 4 s of the expected time
+  r.planner.setConfig(c);
+  r.planner.setSpeedModel(SpeedModel());  // no speed model: the distance never grows
+  REQUIRE(r.planner.straight(10.0f, 5.0f) == Status::Ok);
+  const uint32_t t0 = r.now;
+  CHECK(r.run(60) == Status::Timeout);
+  const float expected = 2.0f * (10.0f / 5.0f + 5.0f / 1.25f) + 3.0f;
+  CHECK(elapsedS(r.now, t0) == doctest::Approx(expected).epsilon(0.02));
+}
+
 TEST_CASE("drive runs until stop, and the queue refuses overflow") {
   Rig r;
   REQUIRE(r.planner.drive(4.0f, 10.0f) == Status::Ok);

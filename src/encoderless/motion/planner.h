@@ -76,6 +76,7 @@ class MotionPlanner {
   void setConfig(const PlannerConfig& c) {
     cfg_ = c;
     if (!(cfg_.accelCmS2 > 0.0f)) cfg_.accelCmS2 = 1e6f;
+    accelS2PerCm_ = 1.0f / cfg_.accelCmS2;
     if (!(cfg_.rateFilterS > 0.0f)) cfg_.rateFilterS = 0.0f;
     if (!(cfg_.controlPeriodS > 0.0f)) cfg_.controlPeriodS = 0.0f;
     periodUs_ = firstStepUs(cfg_.controlPeriodS);
@@ -323,7 +324,7 @@ class MotionPlanner {
       // ramp never makes a path faster than asked, so its own speed sets the time.) A part a
       // segment does not have (a straight's turning, a turn's distance and speed) costs no division.
       float expectS = k == SegmentKind::Turn ? 1.0f : 0.0f;
-      if (magnitudeBits(s.distanceCm) != 0) expectS += absOf(s.distanceCm) / orderedMax(v, 0.01f) + v / cfg_.accelCmS2;
+      if (magnitudeBits(s.distanceCm) != 0) expectS += absOf(s.distanceCm) / orderedMax(v, 0.01f) + v * accelS2PerCm_;
       if (magnitudeBits(s.headingDeltaDeg) != 0) expectS += absOf(s.headingDeltaDeg) / orderedMax(0.5f * limit, 1.0f);
       limitS = cfg_.timeoutFactor * expectS + cfg_.timeoutMarginS;
     }
@@ -422,6 +423,7 @@ class MotionPlanner {
   Entry q_[kQueueSize];
   uint8_t head_ = 0, count_ = 0;
   uint32_t periodUs_ = 10000;  // firstStepUs(PlannerConfig().controlPeriodS) (a unit test checks)
+  float accelS2PerCm_ = 1.0f / 10.0f;  // 1 / accelCmS2 (the default's), for the timeouts: one division less
 
   // The smallest whole µs count that elapsedS() does not see as shorter than periodS (>= 0): the
   // gate between control steps as one integer comparison, equal to the float one it replaces.
