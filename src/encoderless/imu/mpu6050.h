@@ -565,7 +565,7 @@ class Mpu6050 {
 
   ENCODERLESS_AVR_NOINLINE void fifoEmptyNow() { emptyAtUs_ = quietUntilUs_ = now_; }
 
-  Status readCount(uint16_t& count) {
+  ENCODERLESS_ALWAYS_INLINE Status readCount(uint16_t& count) {
     uint8_t c[2] = {0, 0};
     const Status s = readRegs(mpu6050::kFifoCountH, c, 2);
     count = uint16_t(uint16_t(c[0]) << 8 | c[1]);
