@@ -99,6 +99,21 @@ double trueRate(const sim::RobotConfig& cfg, sim::Side side, uint16_t pulse) {
   return w.pose().headingRad - a;
 }
 
+// The world's true steady speed (cm/s) at a forward command (rad/s per wheel) through the maps,
+// without the floor's random slip.
+double trueSpeed(sim::RobotConfig cfg, const ServoMap& lm, const ServoMap& rm, float commandRadS) {
+  cfg.surface.slip = 0;
+  sim::World w(cfg, 5);
+  w.setImuEnabled(false);
+  const MixResult m = mixRates(lm, rm, commandRadS, 0.0f);
+  w.servoWrite(sim::Side::Left, lm.toPulse(m.leftRadS).pulseUs);
+  w.servoWrite(sim::Side::Right, rm.toPulse(m.rightRadS).pulseUs);
+  w.advanceBy(1000000);
+  const double a = w.pathLengthCm();
+  w.advanceBy(2000000);
+  return (w.pathLengthCm() - a) / 2.0;
+}
+
 }  // namespace
 
 TEST_CASE("default self-calibration on the virtual GNBot: all steps, true parameters") {
@@ -124,11 +139,21 @@ TEST_CASE("default self-calibration on the virtual GNBot: all steps, true parame
   }
   // the speed model: forward and backward points close to the robot's true linear speed
   for (uint8_t d = 0; d < 2; ++d) {
-    REQUIRE(rig.rec.speedPointCount[d] == 3);
-    for (uint8_t i = 0; i < 3; ++i)
+    REQUIRE(rig.rec.speedPointCount[d] == kSpeedPointsMax);
+    for (uint8_t i = 0; i < kSpeedPointsMax; ++i)
       printf("%s: %.2f rad/s -> %.2f cm/s\n", d ? "backward" : "forward", rig.rec.speed[d][i].commandRadS,
              rig.rec.speed[d][i].speedCmS);
   }
+  // ... and at every command between them: the servo maps are one line per direction and the
+  // servo's response is not, so the true speed bends by ~10 % over the commands (the staircase
+  // of B/C saw the bends; the runs of E scale them). Truth: both wheels at the maps' pulses.
+  const SpeedModel sm = speedModelFromCalibration(rig.rec);
+  for (double c = 0.2; c < 0.95; c += 0.1)
+    for (int dir : {1, -1}) {
+      const double truth = trueSpeed(cfg, lm, rm, float(dir * c));
+      printf("command %+.1f rad/s: model %.3f true %.3f cm/s\n", dir * c, fabs(sm.speedCmS(float(dir * c))), truth);
+      CHECK(fabs(sm.speedCmS(float(dir * c))) == doctest::Approx(truth).epsilon(0.04));
+    }
   printf("Ku %.2f Tu %.3f Kp %.3f Ki %.3f Kd %.3f\n", rig.rec.pidKu, rig.rec.pidTuS, rig.rec.pidKp, rig.rec.pidKi,
          rig.rec.pidKd);
 
@@ -161,6 +186,37 @@ TEST_CASE("default self-calibration on the virtual GNBot: all steps, true parame
     printf("and +50 cm back: %.2f cm from the start\n", back);
     CHECK(back < 3.0);  // forward and backward speeds come from separate runs: ~6 % of 50 cm
   }
+}
+
+TEST_CASE("gyro scale from two sightings when the third dip of the wall is not seen") {
+  // The wall goes away once the turn has seen it twice (a person walks past, say) and comes back
+  // after the step: one full turn between the two sightings still gives the scale.
+  const sim::RobotConfig cfg = simseams::robotFile("gnbot");
+  Rig rig(cfg, 7, 20.0);
+  SelfCalibration<SimRobot> cal(rig.robot);
+  cal.begin(rig.now(), rig.rec);
+  const double x = 20.0 + cfg.ir.mountXCm;
+  bool removed = false, back = false;
+  Status s = Status::Busy;
+  for (int i = 0; i < 40000 && s == Status::Busy; ++i) {
+    rig.world.advanceBy(5000);
+    s = cal.update(rig.now());
+    if (!removed && cal.step() == CalibStep::GyroScale && cal.scaleSightings() == 2) {
+      rig.world.clearWalls();
+      removed = true;
+    }
+    if (removed && !back && cal.step() != CalibStep::GyroScale) {
+      rig.world.addWall({x, -200}, {x, 200});
+      back = true;
+    }
+  }
+  REQUIRE(removed);
+  CHECK(s == Status::Ok);
+  CHECK(cal.scaleSightings() == 2);
+  // the simulated gyro reads 1 % high; the correction is 1/1.01 (one turn: about twice the scatter
+  // of two)
+  printf("two sightings: %.2f deg for 360, scale %.4f\n", cal.scaleMeasuredDeg(), rig.rec.gyroScale);
+  CHECK(rig.rec.gyroScale == doctest::Approx(1.0 / (1.0 + cfg.gyro.sensitivityError)).epsilon(0.004));
 }
 
 TEST_CASE("thesis-faithful self-calibration also completes, more slowly") {

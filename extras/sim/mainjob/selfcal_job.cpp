@@ -165,6 +165,8 @@ int selfCalibrationJob(const JobOptions& o) {
   }
   const bool finished = s.run(o.calibrateOnly ? 400 : 6000);
   const bool calibrated = outcome == 0;
+  // Saved back (jobs.h): the stored calibration shows what the robot learned.
+  if (!o.eepromFile.empty()) s.board().saveEeprom(o.eepromFile);
   if (!finished) fprintf(stderr, "[main job] stopped early: %s\n", s.why().c_str());
 
   // --- metrics ---

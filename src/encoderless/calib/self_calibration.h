@@ -8,7 +8,8 @@
 //   (beyond the thesis) the gyro's scale factor: two turns of 360 deg past the wall, which the IR
 //      ranger sees three times; the angle between two sightings of the wall's normal is 360 deg;
 //   E  linear speed at three speeds, forward and backward, from the slope of the IR distance while
-//      driving at the wall and away from it with the heading held -> the speed model.
+//      driving at the wall and away from it with the heading held -> the speed model (its shape
+//      between and beyond those speeds from the rates C's staircase saw).
 // The robot turns back to face the wall between steps. Every step is bounded in time; a failure
 // names its reason and leaves the caller's stored calibration untouched (nothing is saved here).
 // Each step can also run the thesis's way (SelfCalibrationConfig::thesis()), so both can be
@@ -97,7 +98,8 @@ struct SelfCalibrationConfig {
   TuningRule rule = TuningRule::TyreusLuybenPid;  ///< D: the rule from Ku, Tu to the PID gains
   bool gyroScale = true;  ///< measure the gyro's scale factor (default mode only)
   /// E: per-wheel commands measured, 0.01 rad/s, strictly ascending (clamped to the motors' limit), each
-  /// once toward the wall and once away: the speed model interpolates between them.
+  /// once toward the wall and once away: they scale the speed model, whose kSpeedPointsMax points
+  /// lie evenly up to the fastest.
   uint8_t speedsCentiRadS[3] = {35, 65, 100};
   uint8_t speedCount = 3;  ///< 2..3
 
@@ -152,7 +154,7 @@ class SelfCalibration {
   static const uint32_t kControlPeriodUs = 5000;
 
   explicit SelfCalibration(RobotT& robot, const SelfCalibrationConfig& cfg = SelfCalibrationConfig())
-      : robot_(robot), cfg_(cfg), fit_() {}
+      : robot_(robot), cfg_(cfg), stair_() {}
 
   SelfCalibrationConfig& config() { return cfg_; }
 
@@ -439,6 +441,8 @@ class SelfCalibration {
 
   void gyroDone() {
     rec_->stepsDone |= kStepGyro;
+    memset(rec_->speed, 0, sizeof rec_->speed);  // the staircase's shape goes here (no shape: zeros)
+    stair_ = StairState();
     wallHeading_ = yaw();
     side_ = 0;
     enter(CalibStep::DeadZone);
@@ -463,7 +467,8 @@ class SelfCalibration {
       return;
     }
 #endif
-    fit_ = LineFit();
+    stair_.fit.reset();
+    stair_.held = false;
     // The first side of a motor first makes sure its start pulse stands still (a servo whose
     // dead band is narrow or off-centre may turn there); the second side reuses that pulse.
     if ((side_ & 1) == 0) {
@@ -497,6 +502,11 @@ class SelfCalibration {
     }
     if (inStep < Cfg::stepHoldUs) return;
     const float rateRadS = markedRateRadS();
+    if (stair_.held) {  // the top pulse held for a second step: see sweepShape()
+      stair_.heldRadS = absOf(rateRadS);
+      sideFitted();
+      return;
+    }
     const bool moves = absOf(rateRadS) > Cfg::motionRadS;
     if (probe_ > 0) {
       if (!moves) {  // still: sweep from here
@@ -521,31 +531,48 @@ class SelfCalibration {
         edgePulseUs_ = uint16_t(int16_t(pulseUs_) - sideStepUs());
         step_ = CalibStep::TopSpeed;
       }
-      fit_.add(float(pulseUs_), rateRadS);
-      if (edgeFound_ && fit_.count() >= 4 && absOf(rateRadS) >= Cfg::topRadS) {
-        sideFitted();
+      if (stair_.fit.count() < kSweepMax) stair_.rate[stair_.fit.count()] = uint16_t(minOf(absOf(rateRadS), 7.9f) * (1.0f / kStairUnit));
+      stair_.fit.add(float(pulseUs_), rateRadS);
+      if (edgeFound_ && stair_.fit.count() >= 4 && absOf(rateRadS) >= Cfg::topRadS) {
+        holdTop();
         return;
       }
     } else {
       moving_ = 0;
-      if (!edgeFound_) fit_.reset();
+      if (!edgeFound_) stair_.fit.reset();
     }
     const int16_t next = int16_t(pulseUs_) + sideStepUs();
     if (absOf(int16_t(next - int16_t(motorStartUs_))) > int16_t(Cfg::maxSweepUs)) {
-      if (edgeFound_ && fit_.count() >= 4) {  // a weak servo: its top is where the sweep ends
-        sideFitted();
+      if (edgeFound_ && stair_.fit.count() >= 4) {  // a weak servo: its top is where the sweep ends
+        if (moves) holdTop();
+        else sideFitted();
         return;
       }
       failMotor(sideMotor(), pulseUs_);
       return;
     }
     pulseUs_ = uint16_t(next);
-    startPhase(1);
+    nextStair();
     driveOne(sideMotor(), pulseUs_);
+  }
+
+  // The next step of the staircase starts a step after the last one did, not at this control
+  // step (which may come late): one late step does not shift the later ones against the servo's
+  // 50 Hz frames, so each is measured about as far into the wheel's settling (see sweepShape()).
+  void nextStair() {
+    phase_ = 1;
+    phaseUs_ = phaseUs() < 2 * Cfg::stepHoldUs ? phaseUs_ + Cfg::stepHoldUs : now_;
+  }
+
+  // One more step at the top pulse (the servo keeps its pulse).
+  void holdTop() {
+    stair_.held = true;
+    nextStair();
   }
 
   // The side's top is the pulse just measured (pulseUs_).
   void sideFitted() {
+    const LineFit& fit_ = stair_.fit;
     if (!fit_.valid() || fit_.slope() == 0.0f) {
       failMotor(sideMotor(), pulseUs_);
       return;
@@ -560,6 +587,7 @@ class SelfCalibration {
       zero = float(edgePulseUs_);
     }
     storeSide(edgePulseUs_, edgeRate, pulseUs_, topRate, zero);
+    sweepShape(ServoMap::lineThrough(edgePulseUs_, edgeRate, pulseUs_, topRate), topRate < 0.0f);
     nextSide();
   }
 
@@ -569,6 +597,59 @@ class SelfCalibration {
       return;
     }
     startSide();
+  }
+
+  // The speed model's shape from the staircase (beyond the thesis). A wheel's rim speed is the
+  // separation times its yaw-rate contribution, so the robot's speed at a forward command x is
+  // proportional to the rate the two wheels truly give at the pulses their maps choose for x. The
+  // map is one line per direction and a servo's response is not (a rounded foot, a knee, flats
+  // in between): at some commands the wheels give 10 % more than asked, at others less. The
+  // staircase saw the true rates, 10 us apart: the rate at the pulse the map gives for each
+  // speed-model command is summed into that point (two motors per wheel direction) until step E
+  // scales the sums to cm/s.
+  //
+  // A step's rate is measured before the wheel has settled (the pulse acts at the servo's next
+  // frame, then the wheel lags): it still lacks a fraction f of the change from the step before,
+  // about the same at every step of a side (they keep their phase to the frames). The top pulse held
+  // for a second step shows f: its rate rises there by f times the last change. The changes at
+  // the points are summed too, and motorsDone() adds f times them, f the median of the four
+  // sides' (a loop late enough to push one top step past a servo frame shows a wrong one).
+  void sweepShape(const ServoDirection& line, bool negative) {
+    const uint8_t m = sideMotor();
+    const uint8_t d = (m == kLeftMotor) == negative ? kForward : kBackward;
+    const uint8_t n = uint8_t(minOf(uint16_t(stair_.fit.count()), uint16_t(kSweepMax)));
+    const uint16_t* const r = stair_.rate;
+    const float top = float(r[n - 1]) * kStairUnit, topChange = top - float(r[n - 2]) * kStairUnit;
+    stair_.lag[side_] = stair_.held && n == stair_.fit.count() && topChange != 0.0f ? (stair_.heldRadS - top) / topChange : 0.0f;
+    if (!line.valid()) return;
+    const float usPerRadS = (line.topPulseUs - line.zeroPulseUs) / absOf(line.topRateRadS);
+    const float k0 = (line.zeroPulseUs - float(edgePulseUs_)) / float(sideStepUs());  // <= 0
+    for (uint8_t j = 0; j < kSpeedPointsMax; ++j) {
+      // steps from the edge (the staircase's first sample) to the map's pulse for point j
+      float change;
+      const float g = stairRateAt(r, n, k0 + gridCommand(j) * usPerRadS / float(sideStepUs()), k0, &change);
+      if (m == kLeftMotor) rec_->speed[d][j].speedCmS = stair_.change[d][j] = 0.0f;
+      rec_->speed[d][j].commandRadS = gridCommand(j);
+      rec_->speed[d][j].speedCmS += 0.5f * g;
+      stair_.change[d][j] += 0.5f * change;
+    }
+  }
+  /// The settling the four sides' staircases missed (sweepShape()), added to the shape.
+  void settleShape() {
+    float* const l = stair_.lag;
+    for (uint8_t i = 1; i < 4; ++i)  // sorted, for the median
+      for (uint8_t k = i; k > 0 && l[k] < l[k - 1]; --k) {
+        const float t = l[k];
+        l[k] = l[k - 1];
+        l[k - 1] = t;
+      }
+    const float f = clamp(0.5f * (l[1] + l[2]), 0.0f, 1.0f);
+    for (uint8_t d = 0; d < 2; ++d)
+      for (uint8_t j = 0; j < kSpeedPointsMax; ++j) rec_->speed[d][j].speedCmS += f * stair_.change[d][j];
+  }
+  /// Command of speed-model point j: kSpeedPointsMax points evenly up to the fastest run's command.
+  float gridCommand(uint8_t j) const {
+    return float(cfg_.speedsCentiRadS[cfg_.speedCount - 1]) * (0.01f / float(kSpeedPointsMax)) * float(j + 1);
   }
 
   void storeSide(uint16_t edgeUs, float edgeRate, uint16_t topUs, float topRate, float zeroUs) {
@@ -612,6 +693,10 @@ class SelfCalibration {
       }
     }
     rec_->stepsDone |= kStepDeadZone | kStepTop;
+#if ENCODERLESS_WITH_THESIS_MODE
+    if (!cfg_.thesisMotors)
+#endif
+      settleShape();
     robot_.motors.setMaps(maps[0], maps[1]);
     // Turn back to the wall with a plain P controller (the PID is not tuned yet).
     faceThen(CalibStep::Tune, PidGains{3.0f, 0.0f, 0.0f});
@@ -689,15 +774,19 @@ class SelfCalibration {
     pid_.reset();
     afterFace_ = next;
     enter(CalibStep::FaceWall);
-    settleUs_ = 0;
+    settleUs_ = stillUs_ = 0;
   }
 
   void face() {
     const float err = angleDiffDeg(wallHeading_, yaw());
-    settleUs_ = (absOf(err) < Cfg::faceToleranceDeg && absOf(robot_.imu.rateDps()) < 5.0f) ? settleUs_ + dtUs_ : 0;
+    const bool still = absOf(robot_.imu.rateDps()) < 5.0f, close = absOf(err) < 4.0f;
+    settleUs_ = (absOf(err) < Cfg::faceToleranceDeg && still) ? settleUs_ + dtUs_ : 0;
+    stillUs_ = still && close ? stillUs_ + dtUs_ : 0;
     const bool late = stepUs() > Cfg::faceTimeoutUs;
-    // Settled; or, at the time limit, close enough that what follows does not suffer from it.
-    if (settleUs_ >= 150000u || (late && absOf(err) < 4.0f)) {
+    // Settled; or standing close enough that what follows does not suffer from it (a P
+    // controller's last degree may ask for less than the servos' dead bands let through), for half
+    // a second or at the time limit.
+    if (settleUs_ >= 150000u || (close && (late || stillUs_ >= 500000u))) {
       robot_.motors.stop();
       const CalibStep next = afterFace_;
       enter(next);
@@ -882,8 +971,8 @@ class SelfCalibration {
     }
     if (scaleSightings_ < kScaleSightings && target_ - start < kScaleSpanDeg) return;
     robot_.motors.stop();
-    if (scaleSightings_ == kScaleSightings) {
-      const float measured = (scale_.lastMid - scale_.firstMid) * (1.0f / float(kScaleSightings - 1));
+    if (scaleSightings_ >= 2) {  // (two sightings, a turn apart, when the last dip was missed)
+      const float measured = (scale_.lastMid - scale_.firstMid) / float(scaleSightings_ - 1);
       scaleMeasuredDeg_ = measured;
       // A MEMS gyro's scale is within +-3 %: anything further off is a bad sighting, not the gyro.
       if (absOf(measured - 360.0f) < 12.0f) {
@@ -935,12 +1024,14 @@ class SelfCalibration {
 #endif
     // away runs take the speeds in order, toward runs start with the fastest (so a robot that
     // starts near the wall backs off slowly first and never drives into it fast twice running)
-    return minOf(float(cfg_.speedsCentiRadS[runIndex()]) * 0.01f, 0.9f * maxFwdRadS_);
+    return runCommandAt(runIndex());
   }
+  float runCommandAt(uint8_t i) const { return minOf(float(cfg_.speedsCentiRadS[i]) * 0.01f, 0.9f * maxFwdRadS_); }
   /// Which of the configured speeds this run drives at (also its point's index in the record).
   uint8_t runIndex() const {
     const uint8_t n = cfg_.speedCount, k = uint8_t(run_ >> 1);
-    return positioning_ ? uint8_t(n >> 1) : (runToward() ? uint8_t((k + n - 1) % n) : k);
+    // (backing off to the stretch's far end is not measured: at the fastest speed, away from the wall)
+    return positioning_ ? uint8_t(n - 1) : (runToward() ? uint8_t((k + n - 1) % n) : k);
   }
   uint8_t runCount() const {
 #if ENCODERLESS_WITH_THESIS_MODE
@@ -951,7 +1042,7 @@ class SelfCalibration {
 
   void startRun() {
     pid_.reset();
-    runFit_.begin(Cfg::nearCm, Cfg::farCm, runToward());
+    runs_.fit.begin(Cfg::nearCm, Cfg::farCm, runToward());
 #if ENCODERLESS_WITH_THESIS_MODE
     markUs_ = 0;
     mark_ = 0.0f;
@@ -993,18 +1084,18 @@ class SelfCalibration {
       return;
     }
     // The first half second is the ramp up: left out of the fit.
-    if (phaseUs() > 500000u) runFit_.add(now_, d, fitValid);
+    if (phaseUs() > 500000u) runs_.fit.add(now_, d, fitValid);
     const bool past = valid && (toward ? detail::lessPositive(d, Cfg::nearCm) : detail::lessPositive(Cfg::farCm + 2.0f, d));
     const bool outOfRange = robot_.ir.status() == Status::OutOfRange && !toward;
     if (!past && !outOfRange) return;
     robot_.motors.stop();
-    const Status fs = runFit_.status();
+    const Status fs = runs_.fit.status();
     if (fs != Status::Ok) {
       speedFail_ = fs;
       fail(Status::Outliers);
       return;
     }
-    addSpeedPoint(!toward, runIndex(), c, absOf(runFit_.rateCmPerS()));
+    runs_.speedCmS[toward ? kForward : kBackward][runIndex()] = absOf(runs_.fit.rateCmPerS());
     nextRun();
   }
 
@@ -1055,8 +1146,50 @@ class SelfCalibration {
       addSpeedPoint(true, 0, c, c / k);
     }
 #endif
+    if (!thesisSpeed()) speedPoints();
     rec_->stepsDone |= kStepLinearSpeed;
     faceThen(CalibStep::Done, tuning_.gains);
+  }
+
+  /// Staircase samples kept per side for the speed model's shape (sweepShape()), and their unit.
+  static const uint8_t kSweepMax = 24;
+  struct StairState {
+    LineFit fit;                  ///< this side's line over the moving steps
+    uint16_t rate[kSweepMax];     ///< their |rates| from the edge on, kStairUnit
+    float heldRadS;               ///< |rate| in the second step at the top pulse
+    bool held;                    ///< that second step is running (or done)
+    float lag[4];                 ///< each side's settling fraction
+    float change[2][kSpeedPointsMax];  ///< [direction][point]: the summed step changes there, rad/s
+  };
+
+  struct SpeedRuns {
+    SpeedRunFit fit;       ///< the run going on
+    float speedCmS[2][3];  ///< each run's speed, [direction][speed index]
+  };
+
+  // The speed model (beyond the thesis): the staircase's shape, scaled by the runs. Run i at
+  // command c_i measured v_i where the shape says the wheels give g(c_i), so its track constant
+  // (cm/s per rad/s of true rate: the wheel separation times the floor's factor) is v_i / g(c_i).
+  // One constant per direction serves every command, so the runs are pooled: a run's slope
+  // scatters by a share that grows as the root of its speed (fewer readings, over less time), so
+  // each counts as 1/g(c_i). Without a usable shape (the thesis's motor steps, a shape that does
+  // not rise) the runs themselves are the points, as in the thesis.
+  void speedPoints() {
+    for (uint8_t d = 0; d < 2; ++d) {
+      SpeedPoint* const p = rec_->speed[d];
+      bool shaped = true;
+      for (uint8_t j = 0; j < kSpeedPointsMax; ++j)
+        shaped = shaped && isPositiveFinite(p[j].speedCmS) && (j == 0 || !orderedLess(p[j].speedCmS, p[j - 1].speedCmS));
+      TrackConstant k;
+      for (uint8_t i = 0; i < cfg_.speedCount; ++i) {
+        const float c = runCommandAt(i);
+        if (shaped) k.add(runs_.speedCmS[d][i], shapeAt(p, kSpeedPointsMax, c));
+        else addSpeedPoint(d == kBackward, i, c, runs_.speedCmS[d][i]);
+      }
+      if (!shaped) continue;
+      for (uint8_t j = 0; j < kSpeedPointsMax; ++j) p[j].speedCmS *= k.value();
+      rec_->speedPointCount[d] = kSpeedPointsMax;
+    }
   }
 
   // The scale step's working state.
@@ -1086,7 +1219,7 @@ class SelfCalibration {
   bool edgeFound_, irFresh_, irPending_, positioning_, firstToward_, retuned_;
   uint16_t pulseUs_, edgePulseUs_, motorStartUs_;
   uint16_t failPulseUs_ = 0;
-  uint32_t markUs_, phaseUs_, settleUs_, dtUs_;
+  uint32_t markUs_, phaseUs_, settleUs_, stillUs_, dtUs_;
   float wallHeading_ = 0.0f, mark_, target_;
   // from here on the rarely used ones
   uint32_t stepStartUs_ = 0, startUs_ = 0, tickUs_;
@@ -1106,10 +1239,10 @@ class SelfCalibration {
   };
 #endif
   union {
-    LineFit fit_;            // B/C
+    StairState stair_;       // B/C
     RelayAutotuner relay_;   // D
     ScaleState scale_;       // gyro scale
-    SpeedRunFit runFit_;    // E
+    SpeedRuns runs_;         // E
 #if ENCODERLESS_WITH_THESIS_MODE
     ThesisEdges edges_;          // B/C, thesis
     UltimateGainSearch search_;  // D, thesis
@@ -1120,8 +1253,8 @@ class SelfCalibration {
                     offsetof(TuningResult, ultimatePeriodS) == offsetof(TuningResult, ultimateGain) + 4 &&
                     sizeof(PidGains) == 3 * sizeof(float),
                 "tune() copies the PID fields as two blocks");
-  static_assert(__is_trivially_copyable(LineFit) && __is_trivially_copyable(RelayAutotuner) &&
-                    __is_trivially_copyable(SpeedRunFit) && __is_trivially_copyable(ScaleState),
+  static_assert(__is_trivially_copyable(StairState) && __is_trivially_copyable(RelayAutotuner) &&
+                    __is_trivially_copyable(SpeedRuns) && __is_trivially_copyable(ScaleState),
                 "SelfCalibration starts its union members by assignment");
 #if ENCODERLESS_WITH_THESIS_MODE
   static_assert(__is_trivially_copyable(UltimateGainSearch), "see above");

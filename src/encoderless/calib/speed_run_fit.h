@@ -1,6 +1,8 @@
 // One linear-speed run of self-calibration step E, as a streaming fit: the weighted least-squares
 // slope of IR distance against time over one stretch [nearCm, farCm] of the run (about 46 bytes;
-// a buffer of readings would be hundreds).
+// a buffer of readings would be hundreds). Below it, the pieces that turn the runs and the B/C
+// staircase into the speed model (the staircase read between its steps, the shape's polyline,
+// the track constant pooled over runs).
 //
 // Readings are admitted by time, not by value: from the first valid one inside the stretch on,
 // whatever they read, until the first one past its other end (dropping far readings by value
@@ -81,6 +83,62 @@ class SpeedRunFit {
   float near_ = 0.0f, far_ = 0.0f;
   uint8_t n_ = 0, state_ = kBefore;
   bool toward_ = true;
+};
+
+// The speed model's shape (see SelfCalibration's sweepShape()): what the B/C staircase says the
+// wheels truly give at the speed model's commands, and the runs' pooled scale.
+
+/// Unit of a staircase sample, rad/s (a 16-bit sample then reaches 8 rad/s).
+constexpr float kStairUnit = 1.0f / 8192.0f;
+
+/// A staircase of n >= 2 rate magnitudes r (kStairUnit, one per step, from the first step that
+/// moved) at fractional step k: linear between steps, the last one past the end, and below the
+/// first toward zero at step k0 (< 0: where the fitted line meets zero). *change gets the step's
+/// change from the one before at k (from 0 before the first), interpolated alike: a step measured
+/// before the wheel settled lacks a fraction of it.
+inline float stairRateAt(const uint16_t* r, uint8_t n, float k, float k0, float* change) {
+  const float last = float(r[n - 1]) * kStairUnit;
+  if (!(k > 0.0f)) {
+    const float g = float(r[0]) * kStairUnit * (k0 < 0.0f ? maxOf((k - k0) / -k0, 0.0f) : 0.0f);
+    *change = g;
+    return g;
+  }
+  if (!(k < float(n - 1))) {
+    *change = last - float(r[n - 2]) * kStairUnit;
+    return last;
+  }
+  const uint8_t i = uint8_t(k);
+  const float f = k - float(i);
+  const float a = float(r[i]) * kStairUnit, b = float(r[i + 1]) * kStairUnit;
+  const float da = i ? a - float(r[i - 1]) * kStairUnit : a;
+  *change = da + f * ((b - a) - da);
+  return a + f * (b - a);
+}
+
+/// The shape's value at command x (> 0): the line through the origin and the n >= 1 points p
+/// (commands ascending), extended past the last point.
+inline float shapeAt(const SpeedPoint* p, uint8_t n, float x) {
+  float x0 = 0.0f, y0 = 0.0f;
+  uint8_t j = 0;
+  for (; j + 1 < n && orderedLess(p[j].commandRadS, x); ++j) {
+    x0 = p[j].commandRadS;
+    y0 = p[j].speedCmS;
+  }
+  return y0 + (p[j].speedCmS - y0) * (x - x0) / (p[j].commandRadS - x0);
+}
+
+/// One track constant (cm/s of robot speed per rad/s of true wheel rate) from several runs: run
+/// i measured v where the shape gives rate g, so it says v / g. A run's slope scatters by a share
+/// that grows as the root of its speed (fewer readings, over less time), so each counts as 1 / g.
+struct TrackConstant {
+  float num = 0.0f, den = 0.0f;
+  void add(float speedCmS, float rateRadS) {
+    const float w = 1.0f / rateRadS;
+    num += speedCmS * w * w;
+    den += w;
+  }
+  /// cm/s per rad/s; NaN before any run.
+  float value() const { return num / den; }
 };
 
 }  // namespace encoderless
