@@ -778,9 +778,10 @@ class SelfCalibration {
   }
 
   void face() {
-    const float err = angleDiffDeg(wallHeading_, yaw());
-    const bool still = absOf(robot_.imu.rateDps()) < 5.0f, close = absOf(err) < 4.0f;
-    settleUs_ = (absOf(err) < Cfg::faceToleranceDeg && still) ? settleUs_ + dtUs_ : 0;
+    const float err = absOf(angleDiffDeg(wallHeading_, yaw()));
+    // (magnitudes: compared as integers, see orderedLess in core/numeric.h)
+    const bool still = orderedLess(absOf(robot_.imu.rateDps()), 5.0f), close = orderedLess(err, 4.0f);
+    settleUs_ = (orderedLess(err, Cfg::faceToleranceDeg) && still) ? settleUs_ + dtUs_ : 0;
     stillUs_ = still && close ? stillUs_ + dtUs_ : 0;
     const bool late = stepUs() > Cfg::faceTimeoutUs;
     // Settled; or standing close enough that what follows does not suffer from it (a P

@@ -97,22 +97,23 @@ constexpr float kStairUnit = 1.0f / 8192.0f;
 /// change from the one before at k (from 0 before the first), interpolated alike: a step measured
 /// before the wheel settled lacks a fraction of it.
 inline float stairRateAt(const uint16_t* r, uint8_t n, float k, float k0, float* change) {
-  const float last = float(r[n - 1]) * kStairUnit;
+  // In samples' units, scaled once at the end: 16-bit samples and their differences are exact
+  // floats, and a power-of-two unit changes no rounding.
+  float g, c;
   if (!(k > 0.0f)) {
-    const float g = float(r[0]) * kStairUnit * (k0 < 0.0f ? maxOf((k - k0) / -k0, 0.0f) : 0.0f);
-    *change = g;
-    return g;
+    g = c = float(r[0]) * (k0 < 0.0f ? maxOf((k - k0) / -k0, 0.0f) : 0.0f);
+  } else if (!(k < float(n - 1))) {
+    g = float(r[n - 1]);
+    c = float(int32_t(r[n - 1]) - int32_t(r[n - 2]));
+  } else {
+    const uint8_t i = uint8_t(k);
+    const float f = k - float(i);
+    const int32_t a = r[i], d = int32_t(r[i + 1]) - a, da = i ? a - int32_t(r[i - 1]) : a;
+    g = float(a) + f * float(d);
+    c = float(da) + f * float(d - da);
   }
-  if (!(k < float(n - 1))) {
-    *change = last - float(r[n - 2]) * kStairUnit;
-    return last;
-  }
-  const uint8_t i = uint8_t(k);
-  const float f = k - float(i);
-  const float a = float(r[i]) * kStairUnit, b = float(r[i + 1]) * kStairUnit;
-  const float da = i ? a - float(r[i - 1]) * kStairUnit : a;
-  *change = da + f * ((b - a) - da);
-  return a + f * (b - a);
+  *change = c * kStairUnit;
+  return g * kStairUnit;
 }
 
 /// The shape's value at command x (> 0): the line through the origin and the n >= 1 points p
