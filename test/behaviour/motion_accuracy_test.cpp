@@ -160,7 +160,7 @@ CalibrationRecord idealCalibration(sim::World& w, const float* commandsRadS = nu
     };
     const float top = maxForwardRadS(lm, rm, back);
     REQUIRE(top > 0.2f);
-    const float want[kSpeedPointsMax] = {0.5f * cruise, cruise, 1.5f * cruise, 0.0f};
+    const float want[kSpeedPointsMax] = {0.25f * cruise, 0.5f * cruise, 0.75f * cruise, cruise, 1.5f * cruise, 0.0f};
     const uint8_t points = commandsRadS ? n : kSpeedPointsMax;
     for (uint8_t i = 0; i < points; ++i) {
       float c = commandsRadS ? fminf(commandsRadS[i], top) : top;

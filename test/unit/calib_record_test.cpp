@@ -43,17 +43,17 @@ bool lastRow(const char* name, float* out, int n, bool firstRowMatching = false,
 }  // namespace
 
 TEST_CASE("the record has the same fixed layout on every target") {
-  CHECK(sizeof(CalibrationRecord) == 176);
+  CHECK(sizeof(CalibrationRecord) == 208);
   CHECK(offsetof(CalibrationRecord, gyroBiasDps) == 0);
   CHECK(offsetof(CalibrationRecord, servo) == 8);
   CHECK(offsetof(CalibrationRecord, pidKp) == 72);
   CHECK(offsetof(CalibrationRecord, speed) == 92);
-  CHECK(offsetof(CalibrationRecord, irKVoltCm) == 156);
-  CHECK(offsetof(CalibrationRecord, calibrationDurationS) == 164);
-  CHECK(offsetof(CalibrationRecord, libraryVersion) == 168);
-  CHECK(offsetof(CalibrationRecord, speedPointCount) == 170);
-  CHECK(offsetof(CalibrationRecord, pidRule) == 172);
-  CHECK(offsetof(CalibrationRecord, stepsDone) == 173);
+  CHECK(offsetof(CalibrationRecord, irKVoltCm) == 188);
+  CHECK(offsetof(CalibrationRecord, calibrationDurationS) == 196);
+  CHECK(offsetof(CalibrationRecord, libraryVersion) == 200);
+  CHECK(offsetof(CalibrationRecord, speedPointCount) == 202);
+  CHECK(offsetof(CalibrationRecord, pidRule) == 204);
+  CHECK(offsetof(CalibrationRecord, stepsDone) == 205);
   CHECK(offsetof(ServoSideCalib, stopPulseUs) == 8);
   CHECK(offsetof(ServoSideCalib, yawSign) == 14);
 }

@@ -174,14 +174,14 @@ void cutAtEveryWrite(const FakeEeprom& start, const CalibrationRecord* old, cons
 }  // namespace
 
 TEST_CASE("sizes: record, slot and both slots fit the Uno's EEPROM with room to spare") {
-  CHECK(sizeof(CalibrationRecord) == 176);
-  CHECK(Store::slotBytes() == 186);
-  CHECK(kCalibrationSlotStride + Store::slotBytes() == 442);  // bytes 0..441 of 1024
+  CHECK(sizeof(CalibrationRecord) == 208);
+  CHECK(Store::slotBytes() == 218);
+  CHECK(kCalibrationSlotStride + Store::slotBytes() == 474);  // bytes 0..473 of 1024
   FakeEeprom uno(1024);
   CHECK(Store(uno).fits());
-  FakeEeprom tiny(400);
+  FakeEeprom tiny(450);
   CHECK_FALSE(Store(tiny).fits());
-  CHECK(Store(tiny, 0, Store::slotBytes()).fits());  // packed slots: 372 bytes
+  CHECK(Store(tiny, 0, Store::slotBytes()).fits());  // packed slots: 436 bytes
   CHECK_FALSE(Store(uno, 0, Store::slotBytes() - 1).fits());  // overlapping slots
   CHECK_FALSE(Store(uno, 600).fits());
 }
@@ -236,12 +236,13 @@ TEST_CASE("a save never touches the newest slot nor any byte outside the store")
   FakeEeprom e;
   for (uint16_t a = 0; a < e.size(); ++a) e.data()[a] = uint8_t(a * 7 + 3);
   const std::vector<uint8_t> pattern = e.bytes();
-  Store s(e, 300, 200);
+  const uint16_t kBase = 300, kStride = 240;  // a store away from address 0, slots not 256 apart
+  Store s(e, kBase, kStride);
   REQUIRE(s.fits());
   for (uint32_t k = 1; k <= 5; ++k) {
     CalibrationSlotInfo info = {kCalibrationNoSlot, 0, 0};
     std::vector<uint8_t> before = e.bytes();
-    Store probe(e, 300, 200);
+    Store probe(e, kBase, kStride);
     CalibrationRecord dummy;
     const bool hadNewest = probe.load(dummy, &info) == Status::Ok;
     const uint8_t newestSlot = info.slot;
@@ -252,8 +253,8 @@ TEST_CASE("a save never touches the newest slot nor any byte outside the store")
     }
   }
   for (uint16_t a = 0; a < e.size(); ++a) {
-    const bool inA = a >= 300 && a < 300 + Store::slotBytes();
-    const bool inB = a >= 500 && a < 500 + Store::slotBytes();
+    const bool inA = a >= kBase && a < kBase + Store::slotBytes();
+    const bool inB = a >= kBase + kStride && a < kBase + kStride + Store::slotBytes();
     if (!inA && !inB && e.bytes()[a] != pattern[a]) FAIL("byte " << a << " outside the store changed");
   }
 }
@@ -368,7 +369,7 @@ struct RecordV2 {
   CalibrationRecord v1;
   float extra[4];
 };
-typedef CalibrationStore<FakeEeprom, RecordV2, 2> StoreV2;
+typedef CalibrationStore<FakeEeprom, RecordV2, kCalibrationFormatVersion + 1> StoreV2;
 }  // namespace
 
 TEST_CASE("a record of an older format is reported as OldVersion and refused") {
@@ -381,7 +382,7 @@ TEST_CASE("a record of an older format is reported as OldVersion and refused") {
   memset(&r, 0x33, sizeof r);
   CalibrationSlotInfo info = {kCalibrationNoSlot, 0, 0};
   CHECK_STATUS(v2.load(r, &info), Status::OldVersion);
-  CHECK(info.formatVersion == 1);
+  CHECK(info.formatVersion == kCalibrationFormatVersion);
   CHECK(info.slot == 1);
   CHECK(info.sequence == 2);
   CHECK(r.extra[0] != 0.0f);  // untouched (0x33 pattern)
@@ -534,7 +535,7 @@ TEST_CASE("10 000 saves: slots alternate and EEPROM wear stays spread and bounde
   CHECK((maxAt == s.slotAddress(0) + 3 || maxAt == s.slotAddress(1) + 3));
   // A payload byte is written at most once per save to its slot, and unchanged bytes never.
   CHECK(maxPayloadWear <= perSlot[0]);
-  CHECK(total < kSaves * 30);  // recordNo changes a handful of fields: far below 186 bytes a save
+  CHECK(total < kSaves * 30);  // recordNo changes a handful of fields: far below 218 bytes a save
   // Bytes outside the two slots were never written.
   for (uint16_t a = 0; a < e.size(); ++a) {
     const bool inside = (a < Store::slotBytes()) ||

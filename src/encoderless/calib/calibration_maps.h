@@ -24,6 +24,8 @@ inline ServoMap servoMapFromCalibration(const ServoSideCalib& a, const ServoSide
   return m;
 }
 
+static_assert(SpeedModel::kMaxPoints >= kSpeedPointsMax, "the planner's speed model must hold every calibrated point");
+
 /// The planner's speed model from the calibrated points (forward and backward).
 inline SpeedModel speedModelFromCalibration(const CalibrationRecord& r) {
   SpeedModel m;

@@ -1,6 +1,6 @@
 // Everything self-calibration learns about one robot, as one plain struct that is held in RAM once
 // and stored byte for byte by CalibrationStore. The field order (floats, then 16-bit, then 8-bit
-// fields, padded by hand to a multiple of 4) gives the same 176-byte layout on AVR and on the host,
+// fields, padded by hand to a multiple of 4) gives the same 208-byte layout on AVR and on the host,
 // so an EEPROM image written by the simulator reads the same on the robot. Changing the layout
 // means bumping kCalibrationFormatVersion (the store then reports the old record as OldVersion).
 #ifndef ENCODERLESS_CALIB_CALIBRATION_RECORD_H
@@ -20,7 +20,7 @@
 namespace encoderless {
 
 /// Format of CalibrationRecord; the store refuses other versions. Bump on any layout change.
-constexpr uint8_t kCalibrationFormatVersion = 1;
+constexpr uint8_t kCalibrationFormatVersion = 2;
 /// Library version written into each record, major*10000 + minor*100 + patch (0.1.0), the
 /// encoding of ENCODERLESS_VERSION in Encoderless.h (checked below when included through it).
 constexpr uint16_t kCalibrationLibraryVersion = 100;
@@ -35,7 +35,7 @@ constexpr uint8_t kRightMotor = 1;
 constexpr uint8_t kForward = 0;
 constexpr uint8_t kBackward = 1;
 /// Linear speed points kept per direction.
-constexpr uint8_t kSpeedPointsMax = 4;
+constexpr uint8_t kSpeedPointsMax = 6;
 
 /// Bits of CalibrationRecord::stepsDone: which calibration steps produced the stored values.
 constexpr uint8_t kStepGyro = 0x01;         ///< A: gyro bias at rest
@@ -107,7 +107,7 @@ struct CalibrationRecord {
 };
 
 /// Bytes of the record; fixed so the stored layout does not depend on the compiler.
-constexpr size_t kCalibrationRecordSize = 176;
+constexpr size_t kCalibrationRecordSize = 208;
 static_assert(sizeof(ServoSideCalib) == 16, "ServoSideCalib layout must not depend on the target");
 static_assert(sizeof(CalibrationRecord) == kCalibrationRecordSize,
               "CalibrationRecord layout must not depend on the target");
@@ -186,13 +186,13 @@ inline CalibrationRecord CalibrationRecord::defaults() {
           12.3f,                          // pidKu
           0.31f,                          // pidTuS
           // Thesis lab-table speed log (linear_speed_1), forward and backward: {command, speed}.
-          {{{0.1f, 0.87f}, {0.4f, 3.66f}, {0.7f, 6.17f}, {1.0f, 9.28f}},
-           {{0.1f, 1.26f}, {0.4f, 4.11f}, {0.7f, 6.52f}, {1.0f, 9.06f}}},
+          {{{0.1f, 0.87f}, {0.4f, 3.66f}, {0.7f, 6.17f}, {1.0f, 9.28f}, {0.0f, 0.0f}, {0.0f, 0.0f}},
+           {{0.1f, 1.26f}, {0.4f, 4.11f}, {0.7f, 6.52f}, {1.0f, 9.06f}, {0.0f, 0.0f}, {0.0f, 0.0f}}},
           21.6f,  // irKVoltCm
           0.16f,  // irCVolt
           0.0f,   // calibrationDurationS
           kCalibrationLibraryVersion,
-          {kSpeedPointsMax, kSpeedPointsMax},  // speedPointCount
+          {4, 4},  // speedPointCount
           uint8_t(TuningRule::TyreusLuybenPid),
           0,       // stepsDone: none of it was measured on this robot
           {0, 0},  // reserved

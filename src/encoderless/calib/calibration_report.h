@@ -68,11 +68,11 @@ void printCalibration(Out& out, const CalibrationRecord& r) {
     if (r.stepsDone & kStepThesisMode) out.print(ENCODERLESS_FSTR(" (thesis mode)"));
   }
   out.println();
-  // Offsets (+ 1) as bytes in the texts: every field sits below 176, the record's size.
+  // Offsets (+ 1) as bytes in the texts: every field sits below 208, the record's size.
   static_assert(offsetof(CalibrationRecord, gyroScale) == 4 && offsetof(CalibrationRecord, pidKp) == 72 &&
                     offsetof(CalibrationRecord, pidKi) == 76 && offsetof(CalibrationRecord, pidKd) == 80 &&
                     offsetof(CalibrationRecord, pidKu) == 84 && offsetof(CalibrationRecord, pidTuS) == 88 &&
-                    offsetof(CalibrationRecord, irKVoltCm) == 156 && offsetof(CalibrationRecord, irCVolt) == 160 &&
+                    offsetof(CalibrationRecord, irKVoltCm) == 188 && offsetof(CalibrationRecord, irCVolt) == 192 &&
                     offsetof(ServoSideCalib, topRateRadS) == 4 && offsetof(ServoSideCalib, deadZonePulseUs) == 10 &&
                     offsetof(ServoSideCalib, topPulseUs) == 12,
                 "the report's texts give these offsets as numbers");
@@ -97,7 +97,7 @@ void printCalibration(Out& out, const CalibrationRecord& r) {
     }
     out.println();
   }
-  printFormat(out, &r, reinterpret_cast<const char*>(ENCODERLESS_FSTR("IR: K \x01\x9D\x02 V*cm, C \x01\xA1\x03 V\n")));
+  printFormat(out, &r, reinterpret_cast<const char*>(ENCODERLESS_FSTR("IR: K \x01\xBD\x02 V*cm, C \x01\xC1\x03 V\n")));
 }
 
 }  // namespace encoderless

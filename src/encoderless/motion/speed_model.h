@@ -14,7 +14,7 @@ namespace encoderless {
 
 class SpeedModel {
  public:
-  static const uint8_t kMaxPoints = 4;
+  static const uint8_t kMaxPoints = 6;
 
   /// Forget all points of both directions.
   void clear() { count_[0] = count_[1] = 0; }
