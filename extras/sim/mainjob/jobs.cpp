@@ -76,6 +76,10 @@ void printTable(const Summary& s, const char* mode) {
   }
   const double ok = s.get("calibration_ok", 0);
   printf("%-48s %10s\n", "calibration", ok > 0 ? "ok" : "FAILED");
+  const double turn = s.get("turn_error_deg_per_180", NAN);
+  if (!isnan(turn))
+    printf("%-48s %10.2f  (the gyro-scale error a turn adds; the alternating turns cancel it)\n",
+           "180 deg turns of that line, heading error (deg)", turn);
   const double wb = s.get("wallbounce_leg_bend_cm_per_m", NAN), owb = s.get("openloop_wallbounce_leg_bend_cm_per_m", NAN);
   if (!isnan(wb))
     printf("%-48s %10.2f  (original open-loop controller: %.2f)\n", "wall-bounce legs, bend (cm per m of leg)", wb, owb);

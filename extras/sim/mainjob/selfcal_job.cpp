@@ -129,7 +129,9 @@ int selfCalibrationJob(const JobOptions& o) {
     s.add(s.send("v 5"));
     for (double d : kSizes) trial("square_" + fmt("%.0f", d), "s " + fmt("%.0f", d));
     for (double d : kSizes) trial("circle_" + fmt("%.0f", d), "c " + fmt("%.0f", d));
-    // a line back and forth for about 5 minutes at 5 cm/s (the thesis's yaw-drift experiment)
+    // a line back and forth for about 5 minutes at 5 cm/s (the thesis's yaw-drift experiment, its
+    // Figure "cumulative yaw error": the target yaw alternates between 0 and 180 deg, so the robot
+    // turns back the way it came and a gyro-scale error does not pile up turn after turn)
     s.add(s.act([](Session& ss) {
       ss.world().clearWalls();
       ss.placeAt(0, 0);
@@ -138,7 +140,7 @@ int selfCalibrationJob(const JobOptions& o) {
     for (int i = 0; i < o.driftCycles; ++i) {
       s.add(s.send("l 50"));
       s.add(s.waitFor("done:", 120));
-      s.add(s.send("t 180"));
+      s.add(s.send(i % 2 ? "t -180" : "t 180"));
       s.add(s.waitFor("done:", 120));
     }
     s.add(s.pause(0.5));
@@ -216,6 +218,16 @@ int selfCalibrationJob(const JobOptions& o) {
       for (size_t i = 0; i < t.size(); ++i)
         if (fabs(err[i]) < 20) ts.push_back(t[i]), es.push_back(err[i]);
       sum.add("yaw_drift_deg_per_min", fabs(slope(ts, es)));
+      // What the alternating turns cancel: the heading error on the way back against the way out
+      // is what one 180 deg turn adds (a gyro-scale error of s gives 180 s deg).
+      double sum2[2] = {0, 0};
+      size_t n2[2] = {0, 0};
+      for (size_t i = 0; i < t.size(); ++i)
+        if (fabs(err[i]) < 20) {
+          const int leg = int(fabs(round((drift[i].headingDeg - drift.front().headingDeg) / 180.0))) % 2;
+          sum2[leg] += err[i], ++n2[leg];
+        }
+      if (n2[0] > 0 && n2[1] > 0) sum.add("turn_error_deg_per_180", fabs(sum2[1] / n2[1] - sum2[0] / n2[0]));
       sum.add("drift_duration_s", drift.back().t - drift.front().t);
       sim::SvgPlot pe("Heading error on the line back and forth (truth - commanded)", "time (min)", "error (deg)");
       pe.addPoints("heading error", ts, es);
