@@ -99,9 +99,11 @@ struct SelfCalibrationConfig {
   bool gyroScale = true;  ///< measure the gyro's scale factor (default mode only)
   /// E: per-wheel commands measured, 0.01 rad/s, strictly ascending (clamped to the motors' limit), each
   /// once toward the wall and once away: they scale the speed model, whose kSpeedPointsMax points
-  /// lie evenly up to the fastest.
-  uint8_t speedsCentiRadS[3] = {35, 65, 100};
-  uint8_t speedCount = 3;  ///< 2..3
+  /// lie evenly up to the fastest. The model's shape comes from the B/C staircase, so the runs only
+  /// measure one constant per direction: two runs are enough, and a third at 0.35 rad/s (11 s of
+  /// driving) did not make the virtual robots more accurate.
+  uint8_t speedsCentiRadS[3] = {50, 100, 100};
+  uint8_t speedCount = 2;  ///< 2..3
 
   // wall check
   static constexpr uint8_t wallMinCm = 10, wallMaxCm = 60;  // past ~60 cm a wall and no wall read alike
@@ -234,7 +236,7 @@ class SelfCalibration {
 #if defined(__AVR__)
         PROGMEM
 #endif
-        = {1, 1, 13, 28, 28, 3, 130, 2, 1, 1, 42};
+        = {1, 1, 13, 28, 28, 3, 65, 2, 1, 1, 42};
     const uint8_t i = uint8_t(step_) < sizeof kHalfDs ? uint8_t(step_) : 0;
     return minOf(float(elapsedUs(now_, stepStartUs_)) / (float(uint8_t(detail::flashByte(reinterpret_cast<const char*>(&kHalfDs[i])))) * 2e5f), 1.0f);
   }
