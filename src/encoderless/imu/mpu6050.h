@@ -161,7 +161,7 @@ class Mpu6050 {
   ImuMode mode() const { return dmp_ ? ImuMode::Dmp : ImuMode::RawGyro; }
 
   /// Continuous yaw, degrees, CCW positive seen from above (three left turns read 1080).
-  /// (One call on AVR: a sketch reads it in many places.)
+  /// Out of line on AVR: sketches and the planner read it in many places, each a call, not a copy.
   ENCODERLESS_AVR_NOINLINE float yawDeg() const { return yaw_.yawDeg(); }
   /// Sets the current yaw (deg), e.g. 0 to take the present heading as the reference.
   void setYawDeg(float deg) { yaw_.setYawDeg(deg); }
