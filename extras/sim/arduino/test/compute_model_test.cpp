@@ -210,7 +210,7 @@ TEST_CASE("compute model: a control step's writes come after its computation, a 
   left.writeMicroseconds(1500);
   REQUIRE(log.size() == 7u);
   CHECK(log[6].timeUs == t2 + c.computeCommandUs);
-  CHECK(c.computeCommandUs < c.computeControlStepUs);
+  CHECK(c.computeCommandUs != c.computeControlStepUs);  // else the checks above could not tell them apart
   arduino_sim::end();
 }
 
