@@ -303,7 +303,7 @@ struct FakeEepromClass {
 };
 
 struct FakeServoLib {
-  int pin = -1, minUs = 0, maxUs = 0, attaches = 0, detaches = 0, lastUs = 0;
+  int pin = -1, minUs = 0, maxUs = 0, attaches = 0, detaches = 0, lastUs = 0, writes = 0;
   bool on = false;
   uint8_t attach(int p, int mn, int mx) {
     pin = p;
@@ -313,7 +313,10 @@ struct FakeServoLib {
     on = true;
     return 0;
   }
-  void writeMicroseconds(int us) { lastUs = us; }
+  void writeMicroseconds(int us) {
+    lastUs = us;
+    ++writes;
+  }
   void detach() {
     ++detaches;
     on = false;
@@ -351,13 +354,19 @@ TEST_CASE("ServoPin attaches on the first write and detaches on stop") {
   p.writeMicroseconds(1600);
   CHECK(p.servo().attaches == 1);  // only once
   CHECK(p.pulseUs() == 1600);
+  CHECK(p.servo().writes == 2);
+  p.writeMicroseconds(1600);  // the width already sent: nothing to do
+  CHECK(p.servo().writes == 2);
+  CHECK(p.servo().lastUs == 1600);
   p.stop();
   p.stop();
   CHECK_FALSE(p.active());
   CHECK(p.servo().detaches == 1);
   CHECK_FALSE(p.servo().on);
-  p.writeMicroseconds(1400);
+  p.writeMicroseconds(1600);  // after a stop the same width starts the pulses again
   CHECK(p.servo().attaches == 2);
+  CHECK(p.servo().writes == 3);
+  CHECK(p.active());
   encoderless::ServoPin<FakeServoLib> d(3);
   d.writeMicroseconds(1500);
   CHECK(d.servo().minUs == 544);
