@@ -10,7 +10,7 @@
 //   x        stop                      r        recalibrate
 // boards: mega
 #if defined(FLASHEND) && FLASHEND < 0xFFFF && !defined(SELFCALIBRATE_SIZE_PROBE)
-#error "SelfCalibrate needs a board with 64 KB of flash or more (the GNBot's Mega 2560): calibration, planner and report take about 46 KB; an Uno holds DriveSquare, DriveCircle or WallBounce with a stored calibration"
+#error "SelfCalibrate needs a board with 64 KB of flash or more (the GNBot's Mega 2560): calibration, planner and report take about 50 KB; an Uno holds DriveSquare, DriveCircle or WallBounce with a stored calibration"
 #endif
 // 1: calibrate the thesis's way (for comparisons); set with -DSELFCALIBRATE_THESIS=1 or here.
 #ifndef SELFCALIBRATE_THESIS
