@@ -45,6 +45,7 @@
 #include "../core/angle.h"
 #include "../core/line_fit.h"
 #include "../core/numeric.h"
+#include "../core/stats.h"
 #include "../core/status.h"
 #include "../core/timing.h"
 #include "../motor/mixer.h"
@@ -638,14 +639,7 @@ class SelfCalibration {
   }
   /// The settling the four sides' staircases missed (sweepShape()), added to the shape.
   void settleShape() {
-    float* const l = stair_.lag;
-    for (uint8_t i = 1; i < 4; ++i)  // sorted, for the median
-      for (uint8_t k = i; k > 0 && l[k] < l[k - 1]; --k) {
-        const float t = l[k];
-        l[k] = l[k - 1];
-        l[k - 1] = t;
-      }
-    const float f = clamp(0.5f * (l[1] + l[2]), 0.0f, 1.0f);
+    const float f = clamp(medianInPlace(stair_.lag, 4), 0.0f, 1.0f);
     for (uint8_t d = 0; d < 2; ++d)
       for (uint8_t j = 0; j < kSpeedPointsMax; ++j) rec_->speed[d][j].speedCmS += f * stair_.change[d][j];
   }
