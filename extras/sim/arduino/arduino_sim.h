@@ -47,26 +47,27 @@ struct Costs {
   // Servo::writeMicroseconds and micros timed from entry to return (--profile-symbol).
   // `extras/sim/arduino/measure-compute` measures every one of them again (the AVR code gets
   // faster; update the figures below with what it prints).
-  // Measured on the library of commit 528e9ed with ServoPin's repeat skip (Mega, SelfCalibrate,
-  // seed 1, medians); at 906dfeb the read, step, command, side and call figures were 74, 426, 392,
-  // 51, 3 µs, at 164677e, before the AVR speed-ups, 104, 1052, 524, 142, 43 µs (the poll, FIFO and
-  // IR work was not charged then).
+  // Measured on the library of commit fc21a03 (Mega, SelfCalibrate, seed 1, medians); on 528e9ed
+  // the read, FIFO, IR, step, command and side figures were 74, 106, 146, 416, 386, 52 µs, at
+  // 906dfeb the read, step, command, side and call figures 74, 426, 392, 51, 3 µs, at 164677e,
+  // before the AVR speed-ups, 104, 1052, 524, 142, 43 µs (the poll, FIFO and IR work was not
+  // charged then).
   /// On unless the environment has EL_SIM_COMPUTE=0 when the Costs are made (run() with
   /// keepCosts = false, or the first use of the runtime): false = computation takes no time.
   bool compute = computeModelDefault();
   /// Per Wire.requestFrom(): the driver's work around a register read (an Mpu6050::update()
   /// that reads the FIFO count and finds no data, less its I2C bus time).
-  uint32_t computeI2cReadUs = 74;
+  uint32_t computeI2cReadUs = 71;
   /// On top, per Wire.requestFrom() of kFifoRegister (a FIFO data read): the yaw integration and
   /// zero-rate work of the samples it brings (an Mpu6050::update() that reads the count and one
   /// transfer of samples, less its bus time and two computeI2cReadUs).
-  uint32_t computeFifoReadUs = 106;
+  uint32_t computeFifoReadUs = 112;
   /// The register a FIFO data read starts at (the MPU6050's FIFO_R_W): the one register the
   /// compute model knows, since a FIFO read brings work no other read does.
   static constexpr uint8_t kFifoRegister = 0x74;
   /// Per analogRead(), after the conversion: the IR code around a reading (a SharpIr::update()
   /// that reads, less analogReadUs). The library reads analog inputs for the Sharp ranger only.
-  uint32_t computeAnalogReadUs = 146;
+  uint32_t computeAnalogReadUs = 145;
   /// Per micros() call, before the clock is read: the library's polling between two clock reads
   /// (a sketch loop that finds nothing due: Mpu6050::update() skipping the bus, SharpIr::update()
   /// without a reading, the control loops' time checks). The AVR's poll loop period, shared among
@@ -80,16 +81,16 @@ struct Costs {
   /// control loop runs, i.e. the previous step's commands are at most controlLoopGapUs old: the
   /// control law, mixing and servo map after the sensor reads (end of the last Mpu6050::update()
   /// or SharpIr::update() to the first servo write, in steps that write both servos).
-  uint32_t computeControlStepUs = 416;
+  uint32_t computeControlStepUs = 391;
   /// The same for a command after a pause (no commands for more than controlLoopGapUs: an
   /// open-loop pulse step, a stop): the dead-zone step B's pulse steps.
-  uint32_t computeCommandUs = 386;
+  uint32_t computeCommandUs = 412;
   /// A closed loop commands every control period (SelfCalibration 5 ms, the planner 10 ms); the
   /// open-loop sweeps change a pulse every 60 ms or more.
   uint32_t controlLoopGapUs = 25000;
   /// Before each further servo command of the same step: the other side's mixing and servo map
   /// (start-to-start spacing of the writes of a step that writes both, minus one write call).
-  uint32_t computeServoSideUs = 52;
+  uint32_t computeServoSideUs = 51;
   /// Each Servo::writeMicroseconds() call itself (the project's AVR Servo library: ~50 cycles
   /// since its microseconds-to-ticks conversion is a multiply; 680 with the 32-bit divide). A
   /// repeat costs nothing of it: ServoPin does not call the library.
