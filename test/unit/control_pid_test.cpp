@@ -182,3 +182,19 @@ TEST_CASE("NaN and inf are refused without poisoning the state") {
   // dt = 0 (two calls at the same stamp) repeats the last output
   CHECK(pid.update(5.0f, 0.0f, 0.0f) == doctest::Approx(out));
 }
+
+TEST_CASE("the returned output is output(), to the bit, through growth, saturation and caps") {
+  // step() reuses the sum it tested the integrator with as the output: it must be the same sum.
+  Pid pid({3.0f, 40.0f, 0.2f}, 25.0f);
+  pid.setIntegralLimit(8.0f);
+  float x = 0.0f;
+  uint32_t seed = 7u;
+  for (int i = 0; i < 3000; ++i) {
+    seed = seed * 1664525u + 1013904223u;
+    const float target = (i / 300) % 2 ? 40.0f : -5.0f;
+    const bool sat = (seed >> 28) == 0;  // now and then the output stage says saturated
+    const float u = pid.updateHeading(target, x, 0.01f + float(seed >> 26) * 1e-4f, sat);
+    CHECK(u == pid.output());
+    x += u * 0.01f;
+  }
+}

@@ -154,3 +154,28 @@ TEST_CASE("the mixer writes pulses through the servo seam and stops pulses for z
   CHECK(rs.pulseUs == 1650);
   CHECK_FALSE(ls.active());
 }
+
+TEST_CASE("the forward part is cut exactly where the plain room test cuts it, to the bit") {
+  // mixInto skips the room arithmetic below half the smallest limit: it must never change a result.
+  const ServoMap l = makeMap(1.2f, -1.1f), r = makeMap(1.3f, -1.0f);
+  const float lp = 1.2f, ln = -1.1f, rp = 1.3f, rn = -1.0f;
+  int cut = 0, kept = 0;
+  uint32_t seed = 12345u;
+  for (int k = 0; k < 20000; ++k) {
+    seed = seed * 1664525u + 1013904223u;
+    // commands and yaw shares spread over 0..1.6 rad/s, many of them near half the smallest limit
+    const float c = (float(seed >> 8) / 16777216.0f - 0.5f) * (k & 1 ? 3.2f : 1.1f);
+    seed = seed * 1664525u + 1013904223u;
+    const float yawDps = (float(seed >> 8) / 16777216.0f - 0.5f) * (k & 2 ? 160.0f : 60.0f);
+    const MixResult m = mixRates(l, r, c, yawDps);
+    if (m.yawSaturated) continue;
+    const float y = (0.5f * kRadPerDeg) * yawDps;
+    const float room = c > 0.0f ? fminf(y - ln, rp - y) : fminf(lp - y, y - rn);
+    const bool plainCut = room < fabsf(c);
+    CHECK(m.speedScaled == plainCut);
+    CHECK(m.forwardRadS == (plainCut ? (fmaxf(room, 0.0f) / fabsf(c)) * c : c));
+    (plainCut ? cut : kept)++;
+  }
+  CHECK(cut > 1000);
+  CHECK(kept > 1000);
+}

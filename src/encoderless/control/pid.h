@@ -164,19 +164,29 @@ class Pid {
       const uint32_t limitBits = bitsOf(outLimit_);
 
       float i = integral_;
+      // pd + the integrator as it would grow: the output whenever it does grow uncapped (usual).
+      float sum = 0.0f;
+      bool sumIsOut = false;
       if (f & kBumpless) {
         i -= pd;  // integral_ holds the output to continue from
       } else {
         const float grown = i + grow;
+        sum = pd + grown;
         // While saturated the integrator may move toward zero but never away from it.
-        if (!((externalSat || magnitudeBits(pd + grown) > limitBits) && magnitudeBits(grown) > magnitudeBits(i)))
+        if (!((externalSat || magnitudeBits(sum) > limitBits) && magnitudeBits(grown) > magnitudeBits(i))) {
           i = grown;
+          sumIsOut = true;
+        }
       }
-      if (magnitudeBits(i) > bitsOf(iLimit_)) i = __builtin_copysignf(iLimit_, i);
+      if (magnitudeBits(i) > bitsOf(iLimit_)) {
+        i = __builtin_copysignf(iLimit_, i);
+        sumIsOut = false;
+      }
       if (isFiniteF(i)) integral_ = i;
+      else sumIsOut = false;
 
       f = uint8_t((f | kHaveLast) & ~(kBumpless | kLimited));
-      out = pd + integral_;
+      out = sumIsOut ? sum : pd + integral_;
       if (magnitudeBits(out) > limitBits) f = uint8_t(f | kLimited);
       out = limitOutput(out);
     }

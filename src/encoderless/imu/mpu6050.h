@@ -593,9 +593,8 @@ class Mpu6050 {
     }
     s = checkFifo(count);
     if (s != Status::Ok) return s;
-    const uint8_t size = itemSize_;
-    const uint16_t available = count / size;
-    uint16_t take = cfg_.maxFifoBytesPerUpdate / size;
+    const uint16_t available = items(count);
+    uint16_t take = items(cfg_.maxFifoBytesPerUpdate);
     if (take == 0) take = 1;
     if (take > available) take = available;
     uint16_t done = 0;
@@ -618,6 +617,11 @@ class Mpu6050 {
     return done > 0 ? Status::Ok : Status::NoData;
   }
 
+  // Items (samples or packets) in n bytes, and whether n is a whole number of them: raw Z-only
+  // samples, the usual case, are 2 bytes, a shift and a bit test where a division is a library call.
+  ENCODERLESS_ALWAYS_INLINE uint16_t items(uint16_t n) const { return itemSize_ == 2 ? uint16_t(n >> 1) : uint16_t(n / itemSize_); }
+  ENCODERLESS_ALWAYS_INLINE bool wholeItems(uint16_t n) const { return itemSize_ == 2 ? (n & 1u) == 0 : n % itemSize_ == 0; }
+
   /// A full FIFO, the INT_STATUS overflow bit, or a count that is not a whole number of items
   /// (looked at twice: the chip may have been writing one) -> FIFO reset. Ok if the FIFO can be read.
   /// On overflow the chip drops the oldest bytes and stays full, so only a count near the smallest
@@ -631,10 +635,10 @@ class Mpu6050 {
       if (s != Status::Ok && s != Status::FifoOverflow) return s;
       bad = s == Status::FifoOverflow || count >= mpu6050::kFifoSize;
     }
-    if (!bad && count % itemSize_ != 0) {
+    if (!bad && !wholeItems(count)) {
       s = readCount(count);
       if (s != Status::Ok) return s;
-      bad = count % itemSize_ != 0 || count >= mpu6050::kFifoSize;
+      bad = !wholeItems(count) || count >= mpu6050::kFifoSize;
     }
     return bad ? resetFifo() : Status::Ok;
   }
@@ -661,7 +665,8 @@ class Mpu6050 {
       bytes = uint16_t(bytes - n);
     }
     if (done > 0) {
-      yaw_.addDelta(float(sum) * dpsPerCount_ * periodS_, float(done) * periodS_);
+      // (One sample, the usual read in a fast loop: its time is the period, with no product.)
+      yaw_.addDelta(float(sum) * dpsPerCount_ * periodS_, done == 1 ? periodS_ : float(done) * periodS_);
       counts_.samples += done;
     }
     return s;

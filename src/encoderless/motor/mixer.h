@@ -73,13 +73,20 @@ inline void mixInto(MixResult& m, const ServoMap& left, const ServoMap& right, f
   // y + s*c: the wheel that c drives down keeps above its low limit, the other below its high one.
   // One division, and only when the command is cut.
   const float a = absOf(c);
-  // (Magnitudes: compared as integers, see orderedLess in core/numeric.h.)
-  const float room = floatBits(c) > 0 ? orderedMin(y - ln, rp - y) : orderedMin(lp - y, y - rn);
   float f = c;
-  if (orderedLess(room, a)) {
-    m.speedScale = orderedMax(room, 0.0f) / a;  // room < 0 cannot happen with y inside; guards rounding
-    m.speedScaled = true;
-    f = m.speedScale * c;
+  // Below half the smallest of the four limits, |y| and |c| both leave room: the room, rounded, is
+  // at least that half (a power of two apart from the limit, so representable), never below a.
+  // So the usual step decides it on the bits alone (limits of valid maps are normal floats).
+  const uint32_t lo = minOf(minOf(bitsOf(lp), magnitudeBits(ln)), minOf(bitsOf(rp), magnitudeBits(rn)));
+  const uint32_t half = lo - 0x00800000UL;
+  if (magnitudeBits(y) >= half || magnitudeBits(c) >= half) {
+    // (Magnitudes: compared as integers, see orderedLess in core/numeric.h.)
+    const float room = floatBits(c) > 0 ? orderedMin(y - ln, rp - y) : orderedMin(lp - y, y - rn);
+    if (orderedLess(room, a)) {
+      m.speedScale = orderedMax(room, 0.0f) / a;  // room < 0 cannot happen with y inside; guards rounding
+      m.speedScaled = true;
+      f = m.speedScale * c;
+    }
   }
   m.forwardRadS = f;
   m.leftRadS = y - f;
