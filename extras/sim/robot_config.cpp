@@ -288,6 +288,7 @@ const std::map<std::string, Handler>& handlers() {
       {"gyro.bias_drift_dps_per_sqrt_s", [](const Line& l, RobotConfig& c) { c.gyro.biasDriftDpsPerSqrtS = one(l, 0, 10); }},
       {"gyro.noise_density_dps_per_sqrt_hz", [](const Line& l, RobotConfig& c) { c.gyro.noiseDensityDpsPerSqrtHz = one(l, 0, 10); }},
       {"gyro.sensitivity_error", [](const Line& l, RobotConfig& c) { c.gyro.sensitivityError = one(l, -0.5, 0.5); }},
+      {"gyro.clock_error", [](const Line& l, RobotConfig& c) { c.gyro.clockError = one(l, -0.1, 0.1); }},
       {"gyro.accel_noise_g", [](const Line& l, RobotConfig& c) { c.gyro.accelNoiseG = one(l, 0, 1); }},
       {"gyro.dmp_transient", [](const Line& l, RobotConfig& c) { c.gyro.dmpTransient = flag(l); }},
       {"gyro.dmp_initial_error_dps", [](const Line& l, RobotConfig& c) { c.gyro.dmpInitialErrorDps = one(l, -100, 100); }},
