@@ -115,8 +115,9 @@ struct SelfCalibrationConfig {
   // B/C: a staircase out of the dead band, least squares over the linear part
   static constexpr uint16_t startPulseUs = 1490;  ///< a pulse inside the dead band of a typical servo, us
   static constexpr uint8_t stepUs = 10;           ///< pulse step, us
-  static constexpr uint32_t stepHoldUs = 60000;   ///< each step is held this long ...
+  static constexpr uint32_t stepHoldUs = 60000;   ///< each step is held this long (in gyro samples) ...
   static constexpr uint32_t measureUs = 30000;    ///< ... and the rate is the mean over its last 30 ms
+  static constexpr uint32_t measurePartUs = 10000;  ///< ... and its thirds', for the settling it missed
   static constexpr float motionRadS = 0.06f;      ///< |rate| above this = the wheel moves (dead-zone edge)
   static constexpr float topRadS = 1.1f;          ///< stop the staircase once |rate| reaches this
   static constexpr uint16_t maxSweepUs = 400;     ///< give up (NoMotion) this far from startPulseUs
@@ -191,6 +192,7 @@ class SelfCalibration {
   Status update(uint32_t nowUs) {
     if (status_ != Status::Busy) return status_;
     robot_.imu.update(nowUs);
+    if (uint8_t(uint8_t(step_) - uint8_t(CalibStep::DeadZone)) < 2) stairMark();  // B, C: at each gyro sample
     if (robot_.ir.update(nowUs)) {
       irPending_ = true;
       // The wall sightings are timed at the reading itself, not at the next control step.
@@ -471,7 +473,7 @@ class SelfCalibration {
     }
 #endif
     stair_.fit.reset();
-    stair_.held = false;
+    stair_.perThird = uint8_t(clamp(float(Cfg::measurePartUs) * 1e-6f / robot_.imu.samplePeriodS() + 0.5f, 1.0f, 20.0f));
     // The first side of a motor first makes sure its start pulse stands still (a servo whose
     // dead band is narrow or off-centre may turn there); the second side reuses that pulse.
     if ((side_ & 1) == 0) {
@@ -489,27 +491,16 @@ class SelfCalibration {
       return;
     }
 #endif
-    const uint32_t inStep = phaseUs();
     if (phase_ == 0) {  // wheels spinning down after the previous side
-      if (inStep < Cfg::spinDownUs) return;
-      startPhase(1);
-      driveOne(sideMotor(), pulseUs_);
+      if (phaseUs() < Cfg::spinDownUs) return;
+      stairCommand();
       return;
     }
-    if (phase_ == 1) {
-      if (inStep >= Cfg::stepHoldUs - Cfg::measureUs) {
-        phase_ = 2;  // start of the measuring window
-        markYaw();
-      }
+    if (phase_ <= 4) {  // stairMark() has marks to take
+      if (phaseUs() > 4 * Cfg::stepHoldUs) fail(Status::Timeout);  // the gyro stopped sending samples
       return;
     }
-    if (inStep < Cfg::stepHoldUs) return;
-    const float rateRadS = markedRateRadS();
-    if (stair_.held) {  // the top pulse held for a second step: see sweepShape()
-      stair_.heldRadS = absOf(rateRadS);
-      sideFitted();
-      return;
-    }
+    const float rateRadS = stairRateRadS(0, 3);
     const bool moves = absOf(rateRadS) > Cfg::motionRadS;
     if (probe_ > 0) {
       if (!moves) {  // still: sweep from here
@@ -534,10 +525,19 @@ class SelfCalibration {
         edgePulseUs_ = uint16_t(int16_t(pulseUs_) - sideStepUs());
         step_ = CalibStep::TopSpeed;
       }
-      if (stair_.fit.count() < kSweepMax) stair_.rate[stair_.fit.count()] = uint16_t(minOf(absOf(rateRadS), 7.9f) * (1.0f / kStairUnit));
+      // The thirds' magnitudes (a moving step's thirds all turn the way its mean does: the
+      // wheel speeds up within a step, from a speed of that sign or standing still).
+      float m[3];
+      for (uint8_t j = 0; j < 3; ++j) m[j] = absOf(stairRateRadS(j, uint8_t(j + 1)));
+      stair_.settling.add(m[0], m[1], m[2]);
+      const uint8_t i = stair_.fit.count();
+      if (i < kSweepMax) {
+        stair_.rate[i] = uint16_t(minOf(absOf(rateRadS), 7.9f) * (1.0f / kStairUnit));
+        stair_.lack[i] = int16_t(clamp(m[2] - m[0], -3.9f, 3.9f) * (1.0f / kStairUnit));
+      }
       stair_.fit.add(float(pulseUs_), rateRadS);
       if (edgeFound_ && stair_.fit.count() >= 4 && absOf(rateRadS) >= Cfg::topRadS) {
-        holdTop();
+        sideFitted();
         return;
       }
     } else {
@@ -547,30 +547,52 @@ class SelfCalibration {
     const int16_t next = int16_t(pulseUs_) + sideStepUs();
     if (absOf(int16_t(next - int16_t(motorStartUs_))) > int16_t(Cfg::maxSweepUs)) {
       if (edgeFound_ && stair_.fit.count() >= 4) {  // a weak servo: its top is where the sweep ends
-        if (moves) holdTop();
-        else sideFitted();
+        sideFitted();
         return;
       }
       failMotor(sideMotor(), pulseUs_);
       return;
     }
     pulseUs_ = uint16_t(next);
-    nextStair();
+    stairCommand();
+  }
+
+  // A step of the staircase starts: the pulse goes out, and the step is timed by the gyro's
+  // samples from here on (stairMark()).
+  void stairCommand() {
+    startPhase(1);
+    stair_.startSamples = gyroSamples();
     driveOne(sideMotor(), pulseUs_);
   }
 
-  // The next step of the staircase starts a step after the last one did, not at this control
-  // step (which may come late): one late step does not shift the later ones against the servo's
-  // 50 Hz frames, so each is measured about as far into the wheel's settling (see sweepShape()).
-  void nextStair() {
-    phase_ = 1;
-    phaseUs_ = phaseUs() < 2 * Cfg::stepHoldUs ? phaseUs_ + Cfg::stepHoldUs : now_;
+  // Phase 1 to 4 of a step: the marks 3, 4, 5 and 6 thirds' worth of gyro samples after its
+  // command (30, 40, 50 and 60 ms; 6, 8, 10, 12 samples at 200 Hz): the starts of the measuring
+  // window's thirds (see sweepShape()) and its end. Taken at update()'s call that brought the
+  // sample, not at the next control step: thirds marked at control steps would be as unequal as
+  // those steps' spacing and the samples' (5 and 6 ms apart: one third three samples, the next
+  // one), and sweepShape() needs them equal.
+  void stairMark() {
+#if ENCODERLESS_WITH_THESIS_MODE
+    if (cfg_.thesisMotors) return;
+#endif
+    static_assert(Cfg::stepHoldUs == 2 * Cfg::measureUs && Cfg::measureUs == 3 * Cfg::measurePartUs,
+                  "the marks below are thirds of the last half of a step");
+    if (phase_ < 1 || phase_ > 4) return;
+    const uint8_t n = gyroSamples();
+    if (uint8_t(n - stair_.startSamples) < uint8_t((2 + phase_) * stair_.perThird)) return;
+    stair_.markDeg[phase_ - 1] = yaw();
+    stair_.markSamples[phase_ - 1] = n;
+    ++phase_;
   }
 
-  // One more step at the top pulse (the servo keeps its pulse).
-  void holdTop() {
-    stair_.held = true;
-    nextStair();
+  /// The gyro's sample count, low byte (a staircase step spans 12 samples at 200 Hz).
+  uint8_t gyroSamples() const { return uint8_t(robot_.imu.counters().samples); }
+  /// Mean yaw rate, rad/s, between two of a staircase step's marks: over the gyro's samples, not
+  /// the control steps' times (a third is two samples, and a control step just after a sample
+  /// instead of just before one would make it three).
+  ENCODERLESS_AVR_NOINLINE float stairRateRadS(uint8_t from, uint8_t to) const {
+    const uint8_t n = uint8_t(stair_.markSamples[to] - stair_.markSamples[from]);
+    return degToRad(stair_.markDeg[to] - stair_.markDeg[from]) / (float(n ? n : 1) * robot_.imu.samplePeriodS());
   }
 
   // The side's top is the pulse just measured (pulseUs_).
@@ -611,37 +633,40 @@ class SelfCalibration {
   // speed-model command is summed into that point (two motors per wheel direction) until step E
   // scales the sums to cm/s.
   //
-  // A step's rate is measured before the wheel has settled (the pulse acts at the servo's next
-  // frame, then the wheel lags): it still lacks a fraction f of the change from the step before,
-  // about the same at every step of a side (they keep their phase to the frames). The top pulse held
-  // for a second step shows f: its rate rises there by f times the last change. The changes at
-  // the points are summed too, and motorsDone() adds f times them, f the median of the four
-  // sides' (a loop late enough to push one top step past a servo frame shows a wrong one).
+  // A step's rate is measured before the wheel has settled: the pulse acts at the servo's next
+  // frame, then the wheel lags, so the step still lacks part of its change from the step before.
+  // How much depends on where the command fell against the frames (and on a control step that came
+  // late), so it differs from step to step and from side to side; each step's thirds show its own
+  // (StairSettling): the points sum the thirds' m3 - m1 at them too, and motorsDone() adds the
+  // factor pooled over the four sides' steps times them. Until then each point's command holds
+  // that sum (the command is gridCommand(j), known at any time; the RAM is not to spare).
   void sweepShape(const ServoDirection& line, bool negative) {
     const uint8_t m = sideMotor();
     const uint8_t d = (m == kLeftMotor) == negative ? kForward : kBackward;
     const uint8_t n = uint8_t(minOf(uint16_t(stair_.fit.count()), uint16_t(kSweepMax)));
-    const uint16_t* const r = stair_.rate;
-    const float top = float(r[n - 1]) * kStairUnit, topChange = top - float(r[n - 2]) * kStairUnit;
-    stair_.lag[side_] = stair_.held && n == stair_.fit.count() && topChange != 0.0f ? (stair_.heldRadS - top) / topChange : 0.0f;
     if (!line.valid()) return;
     const float usPerRadS = (line.topPulseUs - line.zeroPulseUs) / absOf(line.topRateRadS);
     const float k0 = (line.zeroPulseUs - float(edgePulseUs_)) / float(sideStepUs());  // <= 0
     for (uint8_t j = 0; j < kSpeedPointsMax; ++j) {
       // steps from the edge (the staircase's first sample) to the map's pulse for point j
-      float change;
-      const float g = stairRateAt(r, n, k0 + gridCommand(j) * usPerRadS / float(sideStepUs()), k0, &change);
-      if (m == kLeftMotor) rec_->speed[d][j].speedCmS = stair_.change[d][j] = 0.0f;
-      rec_->speed[d][j].commandRadS = gridCommand(j);
-      rec_->speed[d][j].speedCmS += 0.5f * g;
-      stair_.change[d][j] += 0.5f * change;
+      float lack;
+      const float g = stairRateAt(stair_.rate, stair_.lack, n, k0 + gridCommand(j) * usPerRadS / float(sideStepUs()), k0, &lack);
+      SpeedPoint& p = rec_->speed[d][j];
+      if (m == kLeftMotor) p.speedCmS = p.commandRadS = 0.0f;
+      p.speedCmS += 0.5f * g;
+      p.commandRadS += 0.5f * lack;
     }
   }
-  /// The settling the four sides' staircases missed (sweepShape()), added to the shape.
+  /// The settling the four sides' staircases missed (sweepShape()), added to the shape; the
+  /// points get their commands.
   void settleShape() {
-    const float f = clamp(medianInPlace(stair_.lag, 4), 0.0f, 1.0f);
+    const float f = stair_.settling.factor();
     for (uint8_t d = 0; d < 2; ++d)
-      for (uint8_t j = 0; j < kSpeedPointsMax; ++j) rec_->speed[d][j].speedCmS += f * stair_.change[d][j];
+      for (uint8_t j = 0; j < kSpeedPointsMax; ++j) {
+        SpeedPoint& p = rec_->speed[d][j];
+        p.speedCmS += f * p.commandRadS;
+        p.commandRadS = gridCommand(j);
+      }
   }
   /// Command of speed-model point j: kSpeedPointsMax points evenly up to the fastest run's command.
   float gridCommand(uint8_t j) const {
@@ -1153,10 +1178,12 @@ class SelfCalibration {
   struct StairState {
     LineFit fit;                  ///< this side's line over the moving steps
     uint16_t rate[kSweepMax];     ///< their |rates| from the edge on, kStairUnit
-    float heldRadS;               ///< |rate| in the second step at the top pulse
-    bool held;                    ///< that second step is running (or done)
-    float lag[4];                 ///< each side's settling fraction
-    float change[2][kSpeedPointsMax];  ///< [direction][point]: the summed step changes there, rad/s
+    int16_t lack[kSweepMax];      ///< and their thirds' m3 - m1 (StairSettling), kStairUnit
+    StairSettling settling;       ///< pooled over the four sides' moving steps
+    float markDeg[4];             ///< yaw at the start of the step's window's thirds and at its end
+    uint8_t markSamples[4];       ///< gyroSamples() there
+    uint8_t startSamples;         ///< gyroSamples() at the step's command
+    uint8_t perThird;             ///< gyro samples in measurePartUs (>= 1)
   };
 
   struct SpeedRuns {

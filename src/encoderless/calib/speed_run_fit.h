@@ -91,28 +91,56 @@ class SpeedRunFit {
 /// Unit of a staircase sample, rad/s (a 16-bit sample then reaches 8 rad/s).
 constexpr float kStairUnit = 1.0f / 8192.0f;
 
+/// The settling a staircase step had not finished, from its own samples. A new pulse acts at the
+/// servo's next 50 Hz frame, then the wheel lags (first order), so from then on the step's rate
+/// lacks D e^{-t/tau} of its final value, whatever the earlier steps left: D depends on where the
+/// command fell against the frames (and on a late control step), tau does not. Over three equal
+/// windows that follow each other (the step's measuring window in thirds) the lack is D, D rho,
+/// D rho^2 (rho = e^{-window/tau}, the same for every step of a servo), so with the windows' mean
+/// rates m1, m2, m3 and their mean M the settled rate is
+///   M + (m3 - m1) (1 + rho + rho^2) / (3 (1 - rho^2)).
+/// rho comes from all steps pooled (the sum of m3 - m2 over the sum of m2 - m1: each step alone is
+/// too noisy), the rest from each step's own windows: no step has to share another's phase.
+struct StairSettling {
+  /// Largest rho believed (tau ~ 9.5 windows, 95 ms for 10 ms windows): a wheel that much slower
+  /// than the steps would need longer steps, and the factor grows without bound toward rho = 1.
+  static constexpr float kMaxRatio = 0.9f;
+  float early = 0.0f, late = 0.0f;  ///< sums of m2 - m1 and m3 - m2 over the steps
+  /// One step's window rates (signed so that its speed is positive).
+  void add(float m1, float m2, float m3) {
+    early += m2 - m1;
+    late += m3 - m2;
+  }
+  /// The factor of m3 - m1 above; 0 when the windows saw no settling (early <= 0: nothing to add).
+  float factor() const {
+    if (!(early > 0.0f)) return 0.0f;
+    const float rho = clamp(late / early, 0.0f, kMaxRatio);
+    return (1.0f + rho + rho * rho) / (3.0f * (1.0f - rho * rho));
+  }
+};
+
 /// A staircase of n >= 2 rate magnitudes r (kStairUnit, one per step, from the first step that
 /// moved) at fractional step k: linear between steps, the last one past the end, and below the
-/// first toward zero at step k0 (< 0: where the fitted line meets zero). *change gets the step's
-/// change from the one before at k (from 0 before the first), interpolated alike: a step measured
-/// before the wheel settled lacks a fraction of it.
-inline float stairRateAt(const uint16_t* r, uint8_t n, float k, float k0, float* change) {
+/// first toward zero at step k0 (< 0: where the fitted line meets zero). *lackAt gets lack, each
+/// step's m3 - m1 (StairSettling, kStairUnit, signed), interpolated alike, in rad/s.
+inline float stairRateAt(const uint16_t* r, const int16_t* lack, uint8_t n, float k, float k0, float* lackAt) {
   // In samples' units, scaled once at the end: 16-bit samples and their differences are exact
   // floats, and a power-of-two unit changes no rounding.
-  float g, c;
+  float g, l;
   if (!(k > 0.0f)) {
-    g = c = float(r[0]) * (k0 < 0.0f ? maxOf((k - k0) / -k0, 0.0f) : 0.0f);
+    const float f = k0 < 0.0f ? maxOf((k - k0) / -k0, 0.0f) : 0.0f;
+    g = float(r[0]) * f;
+    l = float(lack[0]) * f;
   } else if (!(k < float(n - 1))) {
     g = float(r[n - 1]);
-    c = float(int32_t(r[n - 1]) - int32_t(r[n - 2]));
+    l = float(lack[n - 1]);
   } else {
     const uint8_t i = uint8_t(k);
     const float f = k - float(i);
-    const int32_t a = r[i], d = int32_t(r[i + 1]) - a, da = i ? a - int32_t(r[i - 1]) : a;
-    g = float(a) + f * float(d);
-    c = float(da) + f * float(d - da);
+    g = float(r[i]) + f * float(int32_t(r[i + 1]) - int32_t(r[i]));
+    l = float(lack[i]) + f * float(int32_t(lack[i + 1]) - int32_t(lack[i]));
   }
-  *change = c * kStairUnit;
+  *lackAt = l * kStairUnit;
   return g * kStairUnit;
 }
 
