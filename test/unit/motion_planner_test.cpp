@@ -95,6 +95,52 @@ TEST_CASE("speed model interpolates through the origin and inverts") {
   for (float v : {0.5f, 3.0f, 6.0f, -4.0f}) CHECK(m.speedCmS(m.commandRadS(v)) == doctest::Approx(v));
 }
 
+TEST_CASE("speed model: kept slopes give the interpolation's values, odd shapes too") {
+  // The slopes are kept per segment when points are added; the lookups must be the plain
+  // interpolation (rounding apart), also for points added out of order, duplicates, falling speeds.
+  SpeedModel m;
+  const float fc[] = {0.6f, 0.17f, 0.35f, 0.9f, 0.9f}, fv[] = {5.6f, 1.5f, 3.4f, 7.9f, 8.4f};
+  const float bc[] = {0.3f, 0.8f, 0.55f}, bv[] = {2.9f, 6.1f, 6.6f};  // backward: speeds fall at the end
+  for (int i = 0; i < 5; ++i) REQUIRE(m.addPoint(false, fc[i], fv[i]) == Status::Ok);
+  for (int i = 0; i < 3; ++i) REQUIRE(m.addPoint(true, bc[i], bv[i]) == Status::Ok);
+  auto plain = [](const float* xs, const float* ys, int n, float ax) {  // sorted points, origin first
+    float x0 = 0.0f, y0 = 0.0f;
+    int i = 0;
+    for (; i < n - 1 && xs[i] < ax; ++i) x0 = xs[i], y0 = ys[i];
+    return xs[i] - x0 > 0.0f ? y0 + (ys[i] - y0) * (ax - x0) / (xs[i] - x0) : ys[i];
+  };
+  const float sfc[] = {0.17f, 0.35f, 0.6f, 0.9f, 0.9f}, sfv[] = {1.5f, 3.4f, 5.6f, 7.9f, 8.4f};
+  const float sbc[] = {0.3f, 0.55f, 0.8f}, sbv[] = {2.9f, 6.6f, 6.1f};
+  for (float c = 0.01f; c < 1.3f; c += 0.013f) {
+    CHECK(m.speedCmS(c) == doctest::Approx(plain(sfc, sfv, 5, c)).epsilon(1e-6));
+    CHECK(m.speedCmS(-c) == doctest::Approx(-plain(sbc, sbv, 3, c)).epsilon(1e-6));
+  }
+  for (float v = 0.05f; v < 9.0f; v += 0.07f) CHECK(m.commandRadS(v) == doctest::Approx(plain(sfv, sfc, 5, v)).epsilon(1e-6));
+}
+
+TEST_CASE("speed model: one rising segment means the mean speed is the speed of the mean command") {
+  SpeedModel m;
+  m.addPoint(false, 0.2f, 1.6f);
+  m.addPoint(false, 0.5f, 4.9f);
+  m.addPoint(true, 0.4f, 3.5f);
+  m.addPoint(true, 0.8f, 3.5f);  // backward: a flat segment
+  CHECK(m.sameSegment(0.05f, 0.19f));
+  CHECK(m.sameSegment(0.21f, 0.49f));
+  CHECK(m.sameSegment(0.6f, 0.9f));  // past the last point: its segment continues
+  CHECK_FALSE(m.sameSegment(0.19f, 0.21f));
+  CHECK_FALSE(m.sameSegment(0.1f, -0.1f));
+  CHECK(m.sameSegment(-0.1f, -0.3f));
+  CHECK_FALSE(m.sameSegment(-0.5f, -0.7f));  // flat: the inverse would not give the speed back
+  CHECK_FALSE(SpeedModel().sameSegment(0.1f, 0.2f));
+  for (float a = 0.21f; a < 0.5f; a += 0.02f)
+    for (float b = a; b < 0.5f; b += 0.03f) {
+      REQUIRE(m.sameSegment(a, b));
+      CHECK(0.5f * (m.speedCmS(a) + m.speedCmS(b)) == doctest::Approx(m.speedCmS(0.5f * (a + b))).epsilon(1e-6));
+      const float v = m.speedCmS(0.5f * (a + b));
+      CHECK(m.speedCmS(m.commandRadS(v)) == doctest::Approx(v).epsilon(1e-6));
+    }
+}
+
 TEST_CASE("a straight line ends at its length, ramps included, and holds the heading") {
   for (float cm : {5.0f, 30.0f, -20.0f}) {
     Rig r;

@@ -8,6 +8,7 @@
 
 #include <math.h>
 #include <stdint.h>
+#include <string.h>
 
 #include "../control/pid.h"
 #include "../core/angle.h"
@@ -270,7 +271,7 @@ class MotionPlanner {
       v = rampSpeed(dtS, remainingCm);
       // End when the next step would pass the goal by more than it falls short now:
       // 0.5 v dt >= remaining, doubled on both sides (exact: a factor of 2 only shifts exponents).
-      if (!orderedLess(v * dtS, remainingCm + remainingCm)) return finish();
+      if (!orderedLess(v * dtS, twice(remainingCm))) return finish();
       // A straight's (and a straight drive's) target stays where it started: no arithmetic.
       if (magnitudeBits(st_.headingRate) != 0) {
         const float progress = drive ? elapsedS(nowUs, st_.segStartUs) : st_.doneCm;  // s or cm
@@ -341,7 +342,7 @@ class MotionPlanner {
     const float target = absOf(st_.seg.speedCmS);  // a drive's is signed
     float v = target;
     const float ar = a * orderedMax(remainingCm, 0.0f);
-    if (orderedLess(ar, st_.halfSpeedSq)) v = sqrtf(ar + ar);
+    if (orderedLess(ar, st_.halfSpeedSq)) v = sqrtf(twice(ar));
     v = orderedMax(v, orderedMin(cfg_.minSpeedCmS, target));
     const float last = absOf(st_.speedCmS);
     return orderedLess(last, v) ? orderedMin(v, last + a * dtS) : v;
@@ -362,13 +363,21 @@ class MotionPlanner {
       st_.cacheSpeedCmS = signedSpeedCmS;
       st_.cacheCommandRadS = speed_.commandRadS(signedSpeedCmS);
     }
-    const MixResult m = motors_.drive(st_.cacheCommandRadS, feedForwardDps + corr);
+    // (A straight's feed-forward is 0: no addition.)
+    const MixResult m = motors_.drive(st_.cacheCommandRadS, magnitudeBits(feedForwardDps) != 0 ? feedForwardDps + corr : corr);
     st_.lastSaturated = m.yawSaturated;
     st_.speedCmS = signedSpeedCmS;
     // The left wheel rolls forward for a negative contribution (mixer: left = y - c, right = y + c).
-    st_.lastSpeedCmS = magnitudeBits(signedSpeedCmS) == 0
-                           ? 0.0f
-                           : 0.5f * (speed_.speedCmS(-m.leftRadS) + speed_.speedCmS(m.rightRadS));
+    // Where both wheels are on one segment of the model the mean of their speeds is the speed at
+    // their mean command, the forward part the mixer kept, and that is the speed asked for unless
+    // the mixer cut it: no lookup at all on a straight or a gentle arc.
+    const float l = -m.leftRadS, r = m.rightRadS;
+    float s = 0.0f;
+    if (magnitudeBits(signedSpeedCmS) != 0) {
+      if (!speed_.sameSegment(l, r)) s = 0.5f * (speed_.speedCmS(l) + speed_.speedCmS(r));
+      else s = m.speedScaled ? speed_.speedCmS(m.forwardRadS) : signedSpeedCmS;
+    }
+    st_.lastSpeedCmS = s;
   }
 
   // Motors off, nothing rolling.
@@ -424,6 +433,16 @@ class MotionPlanner {
   uint8_t head_ = 0, count_ = 0;
   uint32_t periodUs_ = 10000;  // firstStepUs(PlannerConfig().controlPeriodS) (a unit test checks)
   float accelS2PerCm_ = 1.0f / 10.0f;  // 1 / accelCmS2 (the default's), for the timeouts: one division less
+
+  // x + x to the bit: for a normal value short of overflow one integer addition to the exponent,
+  // where a float addition is a library call on AVR.
+  ENCODERLESS_AVR_NOINLINE static float twice(float x) {
+    if (magnitudeBits(x) - 0x00800000UL >= 0x7E800000UL) return x + x;  // 0, subnormal, huge, inf, NaN
+    const uint32_t b = bitsOf(x) + 0x00800000UL;
+    float r;
+    memcpy(&r, &b, sizeof r);
+    return r;
+  }
 
   // The smallest whole µs count that elapsedS() does not see as shorter than periodS (>= 0): the
   // gate between control steps as one integer comparison, equal to the float one it replaces.
