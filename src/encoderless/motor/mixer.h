@@ -163,12 +163,14 @@ class Mixer {
     else servo.writeMicroseconds(c.pulseUs);
   }
 
+  // The result and the limit first: on AVR members within 64 bytes of `this` are one instruction
+  // away, and the maps are reached through their own addresses anyway.
   LeftServo& left_;
   RightServo& right_;
-  ServoMap lmap_;
-  ServoMap rmap_;
   MixResult last_;
   float maxYawDps_;
+  ServoMap lmap_;
+  ServoMap rmap_;
 };
 
 }  // namespace encoderless

@@ -47,7 +47,8 @@ struct ServoCommand {
 class ServoMap {
  public:
   /// An empty (invalid) map; toPulse() then always says stop.
-  constexpr ServoMap() : positive_{0, 0, 0}, negative_{0, 0, 0}, usPerRadS_{0.0f, 0.0f}, stopPulseUs_(1500) {}
+  constexpr ServoMap()
+      : positive_{0, 0, 0}, negative_{0, 0, 0}, usPerRadS_{0.0f, 0.0f}, roundedZeroUs_{0.0f, 0.0f}, stopPulseUs_(1500) {}
 
   /// Build from the two directions (positive: the one whose topRateRadS > 0). The stop pulse is
   /// the middle of the dead band between the two zero pulses. Returns InvalidArgument (and leaves
@@ -70,6 +71,8 @@ class ServoMap {
     negative_ = negative;
     usPerRadS_[0] = sp / positive.topRateRadS;
     usPerRadS_[1] = sn / negative.topRateRadS;
+    roundedZeroUs_[0] = positive.zeroPulseUs + 0.5f;
+    roundedZeroUs_[1] = negative.zeroPulseUs + 0.5f;
     stopPulseUs_ = uint16_t(0.5f * (positive.zeroPulseUs + negative.zeroPulseUs) + 0.5f);
     return Status::Ok;
   }
@@ -115,7 +118,7 @@ class ServoMap {
       omegaRadS = d.topRateRadS;
       c.saturated = true;
     }
-    c.pulseUs = uint16_t(d.zeroPulseUs + omegaRadS * usPerRadS_[i] + 0.5f);  // pulses are > 0
+    c.pulseUs = uint16_t(roundedZeroUs_[i] + omegaRadS * usPerRadS_[i]);  // pulses are > 0
     c.stop = false;
     return c;
   }
@@ -146,6 +149,8 @@ class ServoMap {
   // µs of pulse per rad/s along each line ([0] positive, [1] negative), kept by set(): toPulse()
   // runs twice every control step, and a multiply there is ~450 cycles cheaper than a division.
   float usPerRadS_[2];
+  // Each line's zero pulse plus the half µs that rounds (one addition less per toPulse()).
+  float roundedZeroUs_[2];
   uint16_t stopPulseUs_;
 };
 
