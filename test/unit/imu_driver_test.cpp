@@ -179,3 +179,36 @@ TEST_CASE("a stale INT_STATUS overflow bit from before begin() is cleared while 
   CHECK(imu.update(70000) == Status::Ok);
   CHECK(imu.counters().fifoResets == 0);
 }
+
+TEST_CASE("the configuration check takes a call that finds the FIFO empty, not one that reads samples") {
+  FakeI2cBus bus;
+  FakeMpu dev;
+  bus.attach(0x68, &dev);
+  Mpu6050<FakeI2cBus> imu(bus);
+  REQUIRE(imu.begin(0) == Status::Ok);
+  CHECK(imu.update(10000) == Status::Busy);
+  CHECK(imu.update(60000) == Status::NoData);  // running: the first check is due 1 s from here
+  uint32_t t = 60000 + 1000000 + 1000;
+  auto transfersOf = [&](uint32_t at, Status want) {
+    const uint32_t n0 = bus.transfers();
+    CHECK(imu.update(at) == want);
+    return bus.transfers() - n0;
+  };
+  dev.pushSample(131);
+  CHECK(transfersOf(t, Status::Ok) == 2);          // check due, but a sample: count and data only
+  CHECK(transfersOf(t + 100, Status::NoData) == 3);  // empty: count, then the two check reads
+  CHECK(transfersOf(t + 200, Status::NoData) == 1);  // checked: the next is 1 s away
+  // A loop that never finds the FIFO empty checks before its read once the no-data limit overdue.
+  t += 1000000;
+  int checks = 0;
+  for (uint32_t k = 0; k < 20; ++k) {
+    dev.pushSample(131);
+    const uint32_t n = transfersOf(t + k * 5000, Status::Ok);
+    CHECK((n == 2 || n == 4));
+    if (n == 4) {
+      ++checks;
+      CHECK(k * 5000 >= 50000);  // noDataTimeoutMs late, no sooner
+    }
+  }
+  CHECK(checks == 1);
+}

@@ -58,6 +58,33 @@ TEST_CASE("YawIntegrator: bias, scale, rate of the last increment, gap fill") {
   CHECK(y.scale() == 0.5f);
 }
 
+TEST_CASE("YawIntegrator: addSample is addDelta of counts times the unit, bias and scale folded in") {
+  // The folded constants must follow every change of the bias, the scale and the unit.
+  YawIntegrator a, b;
+  const float dpc = 1.0f / 65.5f, p = 0.005f;
+  a.setSampleUnit(dpc * p, p);
+  const float biases[] = {0.0f, 0.37f, -1.25f}, scales[] = {1.0f, 1.0f / 1.02f, -0.985f};
+  for (int k = 0; k < 3; ++k) {
+    a.setBiasDps(biases[k]);
+    b.setBiasDps(biases[k]);
+    a.setScale(scales[k]);
+    b.setScale(scales[k]);
+    for (int i = 0; i < 400; ++i) {
+      const int32_t counts = int32_t((i * 7919) % 6001) - 3000;  // +-45 deg/s
+      a.addSample(counts);
+      b.addDelta(float(counts) * dpc * p, p);
+      REQUIRE(a.rateDps() == doctest::Approx(b.rateDps()).epsilon(1e-5).scale(1.0));
+    }
+    CHECK(a.yawDeg() == doctest::Approx(b.yawDeg()).epsilon(1e-5));
+  }
+  a.setSampleUnit(2.0f * dpc * p, 2.0f * p);  // a new unit (another rate or full scale)
+  b.reset(a.yawDeg());
+  a.addSample(1000);
+  b.addDelta(1000.0f * 2.0f * dpc * p, 2.0f * p);
+  CHECK(a.yawDeg() == doctest::Approx(b.yawDeg()).epsilon(1e-6));
+  CHECK(a.rateDps() == doctest::Approx(b.rateDps()).epsilon(1e-6));
+}
+
 TEST_CASE("YawIntegrator: tiny increments are not lost after many turns") {
   YawIntegrator y;
   y.reset(36000.0f);  // 100 turns: a float's step there is 0.004 deg

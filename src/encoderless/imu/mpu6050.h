@@ -328,6 +328,7 @@ class Mpu6050 {
     const uint8_t fsSel = mpu6050::fsSelFor(cfg_.fullScaleDps);
     setPeriod(uint16_t((1 + div) * (fast ? 1 : 8)));
     dpsPerCount_ = mpu6050::dpsPerLsb(fsSel);
+    yaw_.setSampleUnit(dpsPerCount_ * periodS_, periodS_);
     itemSize_ = cfg_.fifoAllAxes ? 6 : 2;
     Status s = writeConfig(mpu6050::kClockPllZGyro, uint8_t(div), dlpf, fsSel,
                            cfg_.fifoAllAxes ? uint8_t(mpu6050::kFifoEnXg | mpu6050::kFifoEnYg | mpu6050::kFifoEnZg)
@@ -577,18 +578,23 @@ class Mpu6050 {
     if (!reached(now_, quietUntilUs_)) return Status::NoData;
     if (fifoSuspect_) return resetFifo();
     Status s;
-    if (cfg_.configCheckMs && due()) {
-      checkConfigLater();
-      bool intact = true;
-      s = configIntact(intact);
+    // The configuration is checked in a call that finds the FIFO empty, not in one that reads
+    // samples: the two together would be the longest call the driver makes, and it may be the
+    // planner's control step's as well. A loop slower than the samples never finds it empty: it
+    // checks before reading once the check is the no-data limit overdue (a fast loop finds the
+    // FIFO empty within a sample period).
+    bool check = cfg_.configCheckMs != 0 && due();
+    if (check && reached(now_, nextUs_ + noDataUs())) {
+      s = checkConfig();
       if (s != Status::Ok) return s;
-      if (!intact) return reinit();
+      check = false;
     }
     uint16_t count = 0;
     s = readCount(count);
     if (s != Status::Ok) return s;
     if (count == 0) {
       fifoEmptyNow();
+      if (check && (s = checkConfig()) != Status::Ok) return s;
       return elapsedUs(now_, lastSampleHostUs_) > noDataUs() ? reinit() : Status::NoData;
     }
     s = checkFifo(count);
@@ -621,6 +627,15 @@ class Mpu6050 {
   // samples, the usual case, are 2 bytes, a shift and a bit test where a division is a library call.
   ENCODERLESS_ALWAYS_INLINE uint16_t items(uint16_t n) const { return itemSize_ == 2 ? uint16_t(n >> 1) : uint16_t(n / itemSize_); }
   ENCODERLESS_ALWAYS_INLINE bool wholeItems(uint16_t n) const { return itemSize_ == 2 ? (n & 1u) == 0 : n % itemSize_ == 0; }
+
+  // Ok while the chip keeps the configuration written; else the bus's status or reinit()'s.
+  ENCODERLESS_AVR_NOINLINE Status checkConfig() {
+    checkConfigLater();
+    bool intact = true;
+    const Status s = configIntact(intact);
+    if (s != Status::Ok) return s;
+    return intact ? Status::Ok : reinit();
+  }
 
   /// A full FIFO, the INT_STATUS overflow bit, or a count that is not a whole number of items
   /// (looked at twice: the chip may have been writing one) -> FIFO reset. Ok if the FIFO can be read.
@@ -665,8 +680,9 @@ class Mpu6050 {
       bytes = uint16_t(bytes - n);
     }
     if (done > 0) {
-      // (One sample, the usual read in a fast loop: its time is the period, with no product.)
-      yaw_.addDelta(float(sum) * dpsPerCount_ * periodS_, done == 1 ? periodS_ : float(done) * periodS_);
+      // (One sample is the usual read in a fast loop.)
+      if (done == 1) yaw_.addSample(sum);
+      else yaw_.addDelta(float(sum) * dpsPerCount_ * periodS_, float(done) * periodS_);
       counts_.samples += done;
     }
     return s;

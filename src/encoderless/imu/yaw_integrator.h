@@ -2,7 +2,7 @@
 // split of the accumulator so that tiny increments are not lost in float once the robot has turned
 // many times, the rate of the last increment, and gap filling (time lost to a FIFO reset) with it.
 // The driver feeds one increment per FIFO read (the sum of its samples), not one per sample: the
-// float work is per update, not per 5 ms sample.
+// float work is per update, not per 5 ms sample; a read of one sample takes two float operations.
 #ifndef ENCODERLESS_IMU_YAW_INTEGRATOR_H
 #define ENCODERLESS_IMU_YAW_INTEGRATOR_H
 
@@ -39,6 +39,22 @@ class YawIntegrator {
     lastDeg_ = d;
     lastS_ = dtS;
   }
+  /// The unit of addSample(): degrees per count of one sample (the gyro's deg/s per count times
+  /// its period) and that period, s.
+  void setSampleUnit(float degPerCount, float periodS) {
+    unit_ = degPerCount;
+    periodS_ = periodS;
+    refresh();
+  }
+  /// One gyro sample in counts: addDelta(counts * unit, period), with the bias and the scale folded
+  /// into two constants (one multiply and one subtraction where addDelta takes four products).
+  ENCODERLESS_ALWAYS_INLINE void addSample(int32_t counts) {
+    const float d = float(counts) * countDeg_ - biasStepDeg_;
+    accumulate(d);
+    lastDeg_ = d;
+    lastS_ = periodS_;
+  }
+
   /// One rate sample (deg/s, bias not removed) held for dtS seconds.
   void addRate(float rateDps, float dtS) { addDelta(rateDps * dtS, dtS); }
 
@@ -55,11 +71,17 @@ class YawIntegrator {
   /// Corrected yaw rate of the last increment, deg/s (0 before one). Divides only when asked.
   ENCODERLESS_AVR_NOINLINE float rateDps() const { return floatBits(lastS_) > 0 ? lastDeg_ / lastS_ : 0.0f; }
 
-  ENCODERLESS_ALWAYS_INLINE void setBiasDps(float b) { biasDps_ = b; }
+  ENCODERLESS_ALWAYS_INLINE void setBiasDps(float b) {
+    biasDps_ = b;
+    refresh();
+  }
   ENCODERLESS_ALWAYS_INLINE float biasDps() const { return biasDps_; }
   /// Multiplies every corrected increment (1 = none; 1/1.02 for a gyro that reads 2 % high;
   /// negative for a chip mounted upside down).
-  ENCODERLESS_ALWAYS_INLINE void setScale(float s) { scale_ = s; }
+  ENCODERLESS_ALWAYS_INLINE void setScale(float s) {
+    scale_ = s;
+    refresh();
+  }
   ENCODERLESS_ALWAYS_INLINE float scale() const { return scale_; }
 
  private:
@@ -72,6 +94,12 @@ class YawIntegrator {
     }
   }
 
+  // addSample()'s constants from the unit, period, bias and scale.
+  ENCODERLESS_AVR_NOINLINE void refresh() {
+    countDeg_ = unit_ * scale_;
+    biasStepDeg_ = biasDps_ * periodS_ * scale_;
+  }
+
   // reset() clears the members before biasDps_.
   int32_t whole_ = 0;
   float frac_ = 0.0f;
@@ -79,6 +107,8 @@ class YawIntegrator {
   float lastS_ = 0.0f;
   float biasDps_ = 0.0f;
   float scale_ = 1.0f;
+  float unit_ = 0.0f, periodS_ = 0.0f;            // of one sample: deg per count, s
+  float countDeg_ = 0.0f, biasStepDeg_ = 0.0f;  // corrected deg per count, bias per sample (deg)
 };
 
 }  // namespace encoderless
