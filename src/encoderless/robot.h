@@ -12,6 +12,7 @@
 #include "calib/calibration_record.h"
 #include "control/pid.h"
 #include "core/status.h"
+#include "core/timing.h"
 #include "imu/mpu6050.h"
 #include "motion/planner.h"
 #include "motor/mixer.h"
@@ -59,9 +60,23 @@ class Robot {
   Status update(uint32_t nowUs) {
     imu.setStationary(motion.isDone());
     imu.update(nowUs);
-    ir.update(nowUs);
+    // In a busy loop (calls under kBusyLoopUs apart) the IR ranger is not looked at in a call where
+    // the planner steps but in the next, so a reading is at most one call late: its ADC conversion
+    // and median (~4,000 cycles on AVR) are not the control update's, and the step's call is the
+    // longest. (A slower loop reads it in every call, as it comes.)
+    const uint32_t sinceLastUs = elapsedUs(nowUs, lastCallUs_);
+    lastCallUs_ = nowUs;
+    if (irWaited_ || !motion.stepDue(nowUs) || sinceLastUs >= kBusyLoopUs) {
+      ir.update(nowUs);
+      irWaited_ = false;
+    } else {
+      irWaited_ = true;
+    }
     return motion.update(nowUs, imu.yawDeg());
   }
+
+  /// update() calls closer together than this (µs) make a busy loop (see update()).
+  static const uint32_t kBusyLoopUs = 1000;
 
   float yawDeg() const { return imu.yawDeg(); }
   LeftServo& leftServo() { return motors.leftServo(); }
@@ -71,6 +86,10 @@ class Robot {
   Motors motors;
   SharpIr<Analog> ir;
   MotionPlanner<Motors> motion;
+
+ private:
+  uint32_t lastCallUs_ = 0;
+  bool irWaited_ = false;  // the last call skipped the IR (see update())
 };
 
 }  // namespace encoderless
