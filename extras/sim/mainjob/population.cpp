@@ -1,8 +1,9 @@
 // --population N: SelfCalibrate on N randomised robots (dead band, slope +-20 %, wheel diameters
-// +-5 %, gyro bias +-20 deg/s, IR K and C +-10 %, start 12-35 cm from the wall at +-15 deg), each in
-// its own process (the sketch's globals start fresh), a few at a time. Each robot has its own IR
-// fit stored first, as examples/IrSensorFit would leave it (a two-point fit at 10 and 40 cm of that
-// robot's sensor). After calibrating, each drives a 30 cm square; its closure is the accuracy.
+// +-5 %, gyro bias +-20 deg/s, IR K and C +-10 %, start 12-35 cm from the wall at +-15 deg, the
+// servos' frame phase), each in its own process (the sketch's globals start fresh), a few at a
+// time. Each robot has its own IR fit stored first, as examples/IrSensorFit would leave it (a
+// two-point fit at 10 and 40 cm of that robot's sensor). After calibrating, each drives a 30 cm
+// square; its closure is the accuracy.
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -56,6 +57,10 @@ Member randomise(const sim::RobotConfig& base, uint32_t seed) {
   m.cfg.gyro.biasDps[2] = u(-20, 20);
   m.cfg.ir.kVcm *= u(0.9, 1.1);
   m.cfg.ir.cV *= u(0.9, 1.1);
+  // The servos' 50 Hz frames start whenever the robot was switched on (one timer pulses both, one
+  // after the other: they keep their offset). Drawn last, so the other draws stay what they were.
+  const double phaseMs = u(0, 20);
+  for (sim::ServoParams* s : {&m.cfg.left, &m.cfg.right}) s->framePhaseMs = fmod(s->framePhaseMs + phaseMs, s->framePeriodMs);
   m.cfg.seed = seed;
   return m;
 }
