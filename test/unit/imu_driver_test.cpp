@@ -212,3 +212,27 @@ TEST_CASE("the configuration check takes a call that finds the FIFO empty, not o
   }
   CHECK(checks == 1);
 }
+
+TEST_CASE("a sample found at the first look after the wait still starts a wait for the next") {
+  // The next sample cannot come before a period after the earliest this one could: no count polls
+  // for the rest of that period (before, a read with no empty look before it left no wait at all).
+  FakeI2cBus bus;
+  FakeMpu dev;
+  bus.attach(0x68, &dev);
+  Mpu6050<FakeI2cBus> imu(bus);
+  REQUIRE(imu.begin(0) == Status::Ok);
+  CHECK(imu.update(10000) == Status::Busy);
+  CHECK(imu.update(60000) == Status::NoData);  // running, FIFO empty
+  auto transfersOf = [&](uint32_t at) {
+    const uint32_t n0 = bus.transfers();
+    imu.update(at);
+    return bus.transfers() - n0;
+  };
+  dev.pushSample(131);
+  CHECK(transfersOf(61000) == 2);  // the sample; the next comes no sooner than 60000 + 4688
+  dev.pushSample(131);
+  CHECK(transfersOf(66000) == 2);  // found at the first look: the next no sooner than 64688 + 4688
+  for (uint32_t t = 67000; t <= 69000; t += 1000) CHECK(transfersOf(t) == 0);
+  CHECK(transfersOf(70000) == 1);  // the wait is over: a count read (empty)
+  CHECK(imu.counters().samples == 2);
+}

@@ -610,10 +610,14 @@ class Mpu6050 {
       const uint32_t p = periodUs();
       lastSampleHostUs_ = now_ - uint32_t(left) * p;
       if (left == 0 && s == Status::Ok) {
-        // The FIFO was empty at emptyAtUs_ and is again: the newest sample came after that, so the
-        // next one comes at least a period after it (less 1/16 for the chip's clock tolerance).
-        // emptyAtUs_ is never old (every empty read, drain and reset sets it): no wrap to fear.
-        const uint32_t quiet = emptyAtUs_ + p - (p >> 4);
+        // The FIFO was empty at emptyAtUs_ and is again: the newest sample came after that, and no
+        // sooner than the quiet window's end (the earliest the sample after the last one read
+        // could come), so the next one comes at least a period after the later of the two (less
+        // 1/16 for the chip's clock tolerance). (With emptyAtUs_ alone a read that found its sample
+        // at its first look, no empty read between, left no wait: a period of count polls, ~28 on
+        // the Uno.) Both are never old (every empty read, drain and reset sets them): no wrap to fear.
+        const uint32_t after = reached(quietUntilUs_, emptyAtUs_) ? quietUntilUs_ : emptyAtUs_;
+        const uint32_t quiet = after + p - (p >> 4);
         fifoEmptyNow();
         quietUntilUs_ = quiet;
       }
