@@ -155,6 +155,27 @@ TEST_CASE("pushed during the gyro step: Moved") {
   CHECK(t.text == "robot moved during gyro calibration");
 }
 
+TEST_CASE("the gyro stops sending samples during the staircase: Timeout in step B, not a hang") {
+  // The staircase's steps are timed by the gyro's samples (SelfCalibration::stairMark()).
+  Rig rig(simseams::robotFile("gnbot"), 3, 20.0);
+  SelfCalibration<SimRobot> cal(rig.robot);
+  cal.begin(rig.now(), rig.rec);
+  Status s = Status::Busy;
+  int stoppedAt = -1, i = 0;
+  for (; i < 20000 && s == Status::Busy; ++i) {
+    rig.world.advanceBy(5000);
+    s = cal.update(rig.now());
+    if (stoppedAt < 0 && cal.step() == CalibStep::DeadZone && cal.fraction() > 0.05f) {
+      rig.world.setImuEnabled(false);  // the chip's clock stops: no more samples
+      stoppedAt = i;
+    }
+  }
+  REQUIRE(stoppedAt >= 0);
+  CHECK(s == Status::Timeout);
+  CHECK(cal.failedStep() == CalibStep::DeadZone);
+  CHECK((i - stoppedAt) * 5 < 1000);  // within a second (4 steps' time)
+}
+
 TEST_CASE("no wall: fails at once with NoWall and never moves") {
   Rig rig(simseams::robotFile("gnbot"), 3, -1);
   CHECK(rig.calibrate(SelfCalibrationConfig(), 20) == Status::NoWall);
