@@ -454,3 +454,31 @@ TEST_CASE("a square's sides and its turns each time out on their own limit") {
     CHECK(elapsedS(r.now, turnStart) == doctest::Approx(expected).epsilon(0.02));
   }
 }
+
+TEST_CASE("the measured yaw rate is the first-order low-pass r + (dYaw - r dt) / (tau + dt)") {
+  // step() writes it as (r tau + dYaw) / (tau + dt); the two must agree (rounding apart) over
+  // irregular steps, with the default time constant and with none.
+  for (float tau : {0.05f, -1.0f}) {
+    ToyRobot robot;
+    MotionPlanner<ToyRobot> p(robot);
+    PlannerConfig c;
+    c.rateFilterS = tau;
+    c.controlPeriodS = 0.0f;  // a step at every update
+    p.setConfig(c);
+    uint32_t now = 1000;
+    float yaw = 0.0f, r = 0.0f;
+    p.begin(now, yaw);
+    const float t = tau > 0.0f ? tau : 0.0f;
+    for (int i = 0; i < 300; ++i) {
+      const uint32_t dtUs = 4000u + uint32_t(i % 7) * 1500u;
+      now += dtUs;
+      const float before = yaw;
+      yaw += 0.3f * float(i % 11) - 1.1f;
+      const float dYaw = yaw - before;  // the difference the planner sees
+      p.update(now, yaw);
+      const float dt = float(dtUs) * 1e-6f;
+      r += (dYaw - r * dt) / (t + dt);
+      REQUIRE(p.yawRateDps() == doctest::Approx(r).epsilon(1e-5).scale(1.0));
+    }
+  }
+}

@@ -224,9 +224,10 @@ class MotionPlanner {
     const float dtS = elapsedS(nowUs, st_.lastUs);
     if (nowUs != st_.lastUs) {
       // Low-pass of the rate dYaw/dt with time constant tau, one division: the yaw is continuous,
-      // so the plain difference is the rotation.
+      // so the plain difference is the rotation. r + (dYaw - r dt) / (tau + dt), written as
+      // (r tau + dYaw) / (tau + dt): one addition less.
       const float dYaw = yawDeg - st_.lastYaw;
-      st_.rateDps += (dYaw - st_.rateDps * dtS) / (cfg_.rateFilterS + dtS);
+      st_.rateDps = (st_.rateDps * cfg_.rateFilterS + dYaw) / (cfg_.rateFilterS + dtS);
       // What the wheels were given since the last update moved the robot (ramps included).
       st_.doneCm += absOf(st_.lastSpeedCmS) * dtS;
     }
