@@ -47,7 +47,9 @@ struct Costs {
   // Servo::writeMicroseconds and micros timed from entry to return (--profile-symbol).
   // `extras/sim/arduino/measure-compute` measures every one of them again (the AVR code gets
   // faster; update the figures below with what it prints).
-  // Measured on the library of commit fc21a03 (Mega, SelfCalibrate, seed 1, medians); on 528e9ed
+  // Measured on the library of commit 159d86a (Mega, SelfCalibrate, seed 1, medians); at fc21a03
+  // the FIFO, step, command and side figures were 112, 391, 412, 51 µs (the FIFO read's yaw work
+  // is one multiply now; the staircase's steps do their window arithmetic at the command); on 528e9ed
   // the read, FIFO, IR, step, command and side figures were 74, 106, 146, 416, 386, 52 µs, at
   // 906dfeb the read, step, command, side and call figures 74, 426, 392, 51, 3 µs, at 164677e,
   // before the AVR speed-ups, 104, 1052, 524, 142, 43 µs (the poll, FIFO and IR work was not
@@ -61,7 +63,7 @@ struct Costs {
   /// On top, per Wire.requestFrom() of kFifoRegister (a FIFO data read): the yaw integration and
   /// zero-rate work of the samples it brings (an Mpu6050::update() that reads the count and one
   /// transfer of samples, less its bus time and two computeI2cReadUs).
-  uint32_t computeFifoReadUs = 112;
+  uint32_t computeFifoReadUs = 42;
   /// The register a FIFO data read starts at (the MPU6050's FIFO_R_W): the one register the
   /// compute model knows, since a FIFO read brings work no other read does.
   static constexpr uint8_t kFifoRegister = 0x74;
@@ -81,16 +83,16 @@ struct Costs {
   /// control loop runs, i.e. the previous step's commands are at most controlLoopGapUs old: the
   /// control law, mixing and servo map after the sensor reads (end of the last Mpu6050::update()
   /// or SharpIr::update() to the first servo write, in steps that write both servos).
-  uint32_t computeControlStepUs = 391;
+  uint32_t computeControlStepUs = 375;
   /// The same for a command after a pause (no commands for more than controlLoopGapUs: an
   /// open-loop pulse step, a stop): the dead-zone step B's pulse steps.
-  uint32_t computeCommandUs = 412;
+  uint32_t computeCommandUs = 685;
   /// A closed loop commands every control period (SelfCalibration 5 ms, the planner 10 ms); the
   /// open-loop sweeps change a pulse every 60 ms or more.
   uint32_t controlLoopGapUs = 25000;
   /// Before each further servo command of the same step: the other side's mixing and servo map
   /// (start-to-start spacing of the writes of a step that writes both, minus one write call).
-  uint32_t computeServoSideUs = 51;
+  uint32_t computeServoSideUs = 45;
   /// Each Servo::writeMicroseconds() call itself (the project's AVR Servo library: ~50 cycles
   /// since its microseconds-to-ticks conversion is a multiply; 680 with the 32-bit divide). A
   /// repeat costs nothing of it: ServoPin does not call the library.
