@@ -49,7 +49,8 @@ void setup() {
     Serial.print(F("no calibration stored ("));
     Serial.print(toString(c));
     Serial.println(F("): run SelfCalibrate first; using the thesis defaults"));
-    robot.apply(CalibrationRecord::defaults());
+    calib.setDefaults();  // in place: a second record would not fit an Uno's stack
+    robot.apply(calib);
   }
 
   // The stored gyro bias is from the calibration day: measure it again at rest.

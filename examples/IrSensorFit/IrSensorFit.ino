@@ -143,7 +143,7 @@ void storeFit() {
   CalibrationRecord r;
   const Status loaded = store.load(r);
   if (loaded == Status::Empty) {
-    r = CalibrationRecord::defaults();  // nothing stored yet: the thesis defaults for the rest
+    r.setDefaults();  // nothing stored yet: the thesis defaults for the rest
   } else if (loaded != Status::Ok) {
     // Do not overwrite a record that is there but unreadable or of another format: the
     // self-calibration (examples/SelfCalibrate) writes a fresh one.

@@ -40,7 +40,7 @@ uint16_t turnSeed = 1;
 // The stored calibration, or the thesis's defaults when none is stored or it is not plausible.
 Status loadStored() {
   const Status s = store.load(calibration);
-  if (s != Status::Ok || !calibration.isPlausible()) calibration = CalibrationRecord::defaults();
+  if (s != Status::Ok || !calibration.isPlausible()) calibration.setDefaults();
   return s;
 }
 

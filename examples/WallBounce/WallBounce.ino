@@ -38,7 +38,8 @@ void setup() {
   CalibrationRecord calib;
   if (store.load(calib) != Status::Ok || robot.apply(calib) != Status::Ok) {
     Serial.println(F("no calibration stored: run SelfCalibrate first; using the thesis defaults"));
-    robot.apply(CalibrationRecord::defaults());
+    calib.setDefaults();  // in place: a second record would not fit an Uno's stack
+    robot.apply(calib);
   }
   randomSeed(analogRead(A1));  // an unconnected pin's noise: each robot searches differently
 

@@ -32,7 +32,7 @@ float targetAt(float t) {
 void setup() {
   Serial.begin(115200);
   CalibrationRecord calib;
-  if (store.load(calib) != Status::Ok) calib = CalibrationRecord::defaults();
+  if (store.load(calib) != Status::Ok) calib.setDefaults();
   bus.begin();
   if (imu.begin(micros()) != Status::Ok) {
     Serial.println(F("no gyro"));

@@ -47,7 +47,7 @@ class Robot {
     motors.setMaps(servoMapFromCalibration(r.servo[kLeftMotor][kForward], r.servo[kLeftMotor][kBackward]),
                    servoMapFromCalibration(r.servo[kRightMotor][kForward], r.servo[kRightMotor][kBackward]));
     motion.setHeadingGains(PidGains{r.pidKp, r.pidKi, r.pidKd});
-    motion.setSpeedModel(speedModelFromCalibration(r));
+    loadSpeedModel(motion.speedModelToFill(), r);  // in place: no ~200 B copy on the stack
     ir.setModel(SharpIrModel(r.irKVoltCm, r.irCVolt));
     imu.setBiasDps(r.gyroBiasDps);
     imu.setScaleCorrection(r.gyroScale);

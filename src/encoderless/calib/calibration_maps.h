@@ -26,12 +26,19 @@ inline ServoMap servoMapFromCalibration(const ServoSideCalib& a, const ServoSide
 
 static_assert(SpeedModel::kMaxPoints >= kSpeedPointsMax, "the planner's speed model must hold every calibrated point");
 
-/// The planner's speed model from the calibrated points (forward and backward).
-inline SpeedModel speedModelFromCalibration(const CalibrationRecord& r) {
-  SpeedModel m;
+/// Fills m with the calibrated points (forward and backward), in place: a SpeedModel is ~200 B,
+/// and a copy of it on an Uno's stack, next to a sketch's calibration record, was what overflowed.
+inline void loadSpeedModel(SpeedModel& m, const CalibrationRecord& r) {
+  m.clear();
   for (uint8_t d = 0; d < 2; ++d)
     for (uint8_t i = 0; i < r.speedPointCount[d] && i < kSpeedPointsMax; ++i)
       m.addPoint(d == kBackward, r.speed[d][i].commandRadS, r.speed[d][i].speedCmS);
+}
+
+/// The planner's speed model from the calibrated points (a copy; see loadSpeedModel()).
+inline SpeedModel speedModelFromCalibration(const CalibrationRecord& r) {
+  SpeedModel m;
+  loadSpeedModel(m, r);
   return m;
 }
 

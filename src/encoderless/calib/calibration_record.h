@@ -89,6 +89,9 @@ struct CalibrationRecord {
   /// The thesis's typical values (GNBot, SM-S4303R servos, lab table): a robot can move with them
   /// before it has been calibrated. stepsDone = 0 says none of it was measured on this robot.
   static CalibrationRecord defaults();
+  /// The same written into this record: no second ~200 B record on the stack (an Uno's setup()
+  /// has little more than 600 B of stack left beside a Robot).
+  void setDefaults();
 
   /// Ranges sanity check of every field (finite floats, pulses 500–2500 µs, consistent servo sides,
   /// positive gains, ascending speed points). False if anything is out of range; see problem().
@@ -162,6 +165,12 @@ struct FieldRange {
 }  // namespace detail
 
 inline CalibrationRecord CalibrationRecord::defaults() {
+  CalibrationRecord r;
+  r.setDefaults();
+  return r;
+}
+
+inline void CalibrationRecord::setDefaults() {
   // One constant in flash on AVR, copied out (field by field assignments cost ~700 B of code there;
   // a plain const table would be copied into RAM for the whole run).
   static const CalibrationRecord kDefaults
@@ -197,9 +206,7 @@ inline CalibrationRecord CalibrationRecord::defaults() {
           0,       // stepsDone: none of it was measured on this robot
           {0, 0},  // reserved
       };
-  CalibrationRecord r;
-  copyFromFlash(r, kDefaults);
-  return r;
+  copyFromFlash(*this, kDefaults);
 }
 
 inline FlashStr CalibrationRecord::problem() const {

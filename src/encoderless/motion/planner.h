@@ -69,6 +69,12 @@ class MotionPlanner {
     st_.cacheSpeedCmS = st_.cacheCommandRadS = 0.0f;  // 0 -> 0 holds for every model
   }
   const SpeedModel& speedModel() const { return speed_; }
+  /// The model to fill in place (e.g. loadSpeedModel() from a calibration) where a copy would not
+  /// fit the stack; nothing may step the planner until it is filled.
+  SpeedModel& speedModelToFill() {
+    st_.cacheSpeedCmS = st_.cacheCommandRadS = 0.0f;
+    return speed_;
+  }
   /// Heading PID gains (error in deg, output in deg/s), e.g. from the auto-tuner.
   void setHeadingGains(const PidGains& g) { pid_.setGains(g); }
   const PidGains& headingGains() const { return pid_.gains(); }
