@@ -144,5 +144,27 @@ for board in mega uno; do
     fail "firmware:robot@$board" "exit $rc, $(grep whoami "$out.uart"), robot moved to x=$x cm (expected 3..30), IR read '$adc' (expected 100..900)"
   fi
   echo "    $board: $mhz simulated MHz (HelloEncoderless); on the robot: x $x cm after 1.1 s, IR $adc counts"
+
+  # Drive examples on the robot with nothing stored (the defaults path): they must not crash, and
+  # their stack must stay clear of the static data (the harness paints the RAM above it and finds
+  # the deepest byte written, interrupts included) with 64 bytes to spare for paths a few seconds
+  # do not take. An Uno's DriveSquare once ran 1 byte short and crashed at start-up.
+  sketches="DriveSquare"
+  [ "$board" = uno ] && sketches="DriveSquare WallBounce"
+  for sk in $sketches; do
+    out="$B/$sk-$board"
+    rm -f "$out.eeprom"
+    "$RUN" "$sk" --board "$board" --quiet-build --seconds 6 --eeprom "$out.eeprom" --stats "$out.stats" \
+      >"$out.uart" 2>"$out.err"
+    rc=$?
+    peak="$(stat "$out.stats" stack_peak_bytes)" room="$(stat "$out.stats" stack_room_bytes)"
+    if [ $rc -eq 0 ] && [ -n "$peak" ] && [ -n "$room" ] && [ "$room" -gt 0 ] && [ $((peak + 64)) -le "$room" ]; then
+      pass "firmware:stack-$sk@$board"
+    else
+      sed 's/^/    /' "$out.err" | tail -4
+      fail "firmware:stack-$sk@$board" "exit $rc (2 = crashed), stack peak '$peak' of '$room' bytes (needs 64 to spare)"
+    fi
+    echo "    $board $sk: stack peak $peak of $room bytes"
+  done
 done
 exit 0

@@ -539,6 +539,13 @@ void AvrHarness::saveEeprom() {
 
 RunResult AvrHarness::run() {
   const uint64_t endCycle = uint64_t(opt_.seconds * avr_->frequency);
+  // Paint the RAM the stack may grow into (nothing else writes there: no heap in these sketches).
+  long heap = -1;  // the end of .data, .bss and .noinit (data symbols carry 0x800000)
+  for (const auto& sym : symbolList_)
+    if (sym.first == "_end" || (heap < 0 && (sym.first == "__heap_start" || sym.first == "__bss_end")))
+      heap = sym.second & 0xFFFF;
+  if (heap > 0 && heap <= long(avr_->ramend))
+    memset(avr_->data + heap, kStackPaint, size_t(avr_->ramend + 1 - heap));
   auto t0 = std::chrono::steady_clock::now();
   const clock_t c0 = clock();
   gSimavrErrors = 0;
@@ -587,6 +594,12 @@ RunResult AvrHarness::run() {
   res_.simulatedS = double(avr_->cycle) / avr_->frequency;
   res_.wallS = std::chrono::duration<double>(t1 - t0).count();
   res_.simavrErrors = gSimavrErrors;
+  if (heap > 0 && heap <= long(avr_->ramend)) {
+    long low = heap;
+    while (low <= long(avr_->ramend) && avr_->data[low] == kStackPaint) ++low;
+    res_.stackRoomBytes = uint32_t(avr_->ramend + 1 - heap);
+    res_.stackPeakBytes = uint32_t(avr_->ramend + 1 - low);
+  }
   if (!opt_.pulsesCsv.empty()) {
     FILE* f = fopen(opt_.pulsesCsv.c_str(), "w");
     if (f) {

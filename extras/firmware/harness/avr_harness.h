@@ -82,6 +82,10 @@ struct RunResult {
   uint64_t twiMissingCycles = 0;    // see ProfileStats
   uint32_t uartLines = 0;
   uint32_t simavrErrors = 0;
+  // The stack's deepest point: RAM above the static data (__heap_start) is painted before the run
+  // and the lowest byte written is looked for after it (interrupts included). 0 if unknown.
+  uint32_t stackPeakBytes = 0;   // RAMEND + 1 - lowest written address
+  uint32_t stackRoomBytes = 0;   // RAMEND + 1 - __heap_start: what the stack may use at most
   std::map<uint8_t, PulseStats> pulses;
   struct Pulse {
     uint64_t riseCycle;
@@ -118,6 +122,7 @@ class AvrHarness {
   /// ("encoderless::Robot<*>::update(*"); -1 if none.
   long symbolAddress(const std::string& name) const;
   avr_t* avr() { return avr_; }
+  static const uint8_t kStackPaint = 0xC5;
 
   // simavr callbacks (public so the C trampolines can reach them)
   void onUartByte(uint8_t b);

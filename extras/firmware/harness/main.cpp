@@ -281,6 +281,9 @@ int main(int argc, char** argv) {
           r.endName());
   fprintf(stderr, "harness: adc %u conversions; twi %u starts (%u nack), %u writes, %u reads, %u stops\n",
           r.adcConversions, r.twiStarts, r.twiNacks, r.twiWrites, r.twiReads, r.twiStops);
+  if (r.stackRoomBytes)
+    fprintf(stderr, "harness: stack peak %u of %u bytes above the static data%s\n", r.stackPeakBytes, r.stackRoomBytes,
+            r.stackPeakBytes >= r.stackRoomBytes ? " (REACHED THE STATIC DATA)" : "");
   for (const auto& p : r.pulses) {
     const auto& s = p.second;
     if (s.count)
@@ -356,7 +359,9 @@ int main(int argc, char** argv) {
       << "twi_stops=" << r.twiStops << "\n"
       << "twi_busy_cycles=" << r.twiBusyCycles << "\n"
       << "twi_missing_cycles=" << r.twiMissingCycles << "\n"
-      << "simavr_errors=" << r.simavrErrors << "\n";
+      << "simavr_errors=" << r.simavrErrors << "\n"
+      << "stack_peak_bytes=" << r.stackPeakBytes << "\n"
+      << "stack_room_bytes=" << r.stackRoomBytes << "\n";
     f.precision(10);
     for (const auto& p : r.pulses) {
       const auto& s = p.second;
