@@ -134,6 +134,12 @@ struct SelfCalibrationConfig {
   static constexpr float scaleBandCm = 4.0f;     ///< the wall is "seen" closer than the facing distance + this
   // E
   static constexpr float nearCm = 16.0f, farCm = 35.0f;  ///< the stretch the IR regression uses
+  /// A run's start-up left out of its fit: a new command acts at the servos' next 50 Hz frame
+  /// (20 ms), the wheels then lag first order (~23 ms, the thesis's step response: 1 % left after
+  /// 4.6 lags, ~105 ms), and a reading shows the distance of up to one ranger period (38 ms)
+  /// before. Runs that start inside the stretch lose what this leaves out, ~1 cm per 0.1 s at
+  /// 10 cm/s (0.5 s cost the fast away runs ~4.5 of their ~19 cm).
+  static constexpr uint32_t runSettleUs = 200000;
   static constexpr uint32_t runTimeoutUs = 20000000;
   // thesis mode
   static constexpr float thesisSettleDegPerMin = 0.5f;
@@ -256,6 +262,11 @@ class SelfCalibration {
   float scaleMeasuredDeg() const { return scaleMeasuredDeg_; }
   /// Ku/Tu of step D (status Ok when it succeeded; NotStarted before it ran).
   const TuningResult& tuning() const { return tuning_; }
+  /// Step E in the default mode, once it is done (until the next begin()): the speed (cm/s)
+  /// the wall run at configured speed i measured toward the wall (backward = false) or away, and
+  /// that run's per-wheel command (rad/s).
+  float runSpeedCmS(bool backward, uint8_t i) const { return runs_.speedCmS[backward ? kBackward : kForward][i]; }
+  float runCommandRadS(uint8_t i) const { return runCommandAt(i); }
 
   /// One readable line for the failure, e.g. "left motor did not move up to 1700 us".
   template <class Out>
@@ -1064,7 +1075,13 @@ class SelfCalibration {
 
   void startRun() {
     pid_.reset();
-    runs_.fit.begin(Cfg::nearCm, Cfg::farCm, runToward());
+    // An away run drives on to farCm + 2 (speed()), and its fit takes all of that: ended at the
+    // first reading past farCm, it would end at the first one that read long, ~2 cm early at
+    // 35 cm (the ranger's noise there), and the readings kept before it would be those that read
+    // short, pulling the slope down. A toward run starts from where the last one stopped, about
+    // there anyway.
+    const bool toward = runToward();
+    runs_.fit.begin(Cfg::nearCm, toward ? Cfg::farCm : Cfg::farCm + 2.0f, toward);
 #if ENCODERLESS_WITH_THESIS_MODE
     markUs_ = 0;
     mark_ = 0.0f;
@@ -1105,8 +1122,7 @@ class SelfCalibration {
       }
       return;
     }
-    // The first half second is the ramp up: left out of the fit.
-    if (phaseUs() > 500000u) runs_.fit.add(now_, d, fitValid);
+    if (phaseUs() > Cfg::runSettleUs) runs_.fit.add(now_, d, fitValid);
     const bool past = valid && (toward ? detail::lessPositive(d, Cfg::nearCm) : detail::lessPositive(Cfg::farCm + 2.0f, d));
     const bool outOfRange = robot_.ir.status() == Status::OutOfRange && !toward;
     if (!past && !outOfRange) return;
