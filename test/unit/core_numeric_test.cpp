@@ -1,6 +1,7 @@
 #include <doctest/doctest.h>
 #include <math.h>
 #include <stdint.h>
+#include <string.h>
 
 #include "encoderless/core/numeric.h"
 
@@ -43,4 +44,18 @@ TEST_CASE("lerp") {
   CHECK(lerp(10.0f, 20.0f, 1.0f) == 20.0f);
   CHECK(lerp(10.0f, 20.0f, 0.25f) == doctest::Approx(12.5f));
   CHECK(lerp(-1.0f, 1.0f, 0.5f) == doctest::Approx(0.0f));
+}
+
+TEST_CASE("twice is x + x to the bit, normal values and the edge cases alike") {
+  const float edge[] = {0.0f, -0.0f, 1e-45f, 1.1754942e-38f, 1.17549435e-38f, 1.0f, -2.5f, 1.7014117e38f,
+                        1.7014118e38f, 3.4028235e38f, -3.4028235e38f, INFINITY, -INFINITY};
+  for (float x : edge) CHECK(bitsOf(twice(x)) == bitsOf(x + x));
+  CHECK(isnan(twice(NAN)));
+  uint32_t bits = 0x00000001UL;  // sweep the exponents and some mantissas, both signs
+  for (int i = 0; i < 4000; ++i, bits = bits * 1664525UL + 1013904223UL) {
+    float x;
+    memcpy(&x, &bits, sizeof x);
+    if (isnan(x)) continue;
+    CHECK(bitsOf(twice(x)) == bitsOf(x + x));
+  }
 }

@@ -92,6 +92,16 @@ ENCODERLESS_ALWAYS_INLINE inline bool orderedLess(float a, float b) { return flo
 ENCODERLESS_ALWAYS_INLINE inline float orderedMax(float a, float b) { return orderedLess(a, b) ? b : a; }
 ENCODERLESS_ALWAYS_INLINE inline float orderedMin(float a, float b) { return orderedLess(b, a) ? b : a; }
 
+/// x + x to the bit: for a normal value short of overflow one integer addition to the exponent,
+/// where a float addition is a library call on AVR.
+ENCODERLESS_AVR_NOINLINE inline float twice(float x) {
+  if (magnitudeBits(x) - 0x00800000UL >= 0x7E800000UL) return x + x;  // 0, subnormal, huge, inf, NaN
+  const uint32_t b = bitsOf(x) + 0x00800000UL;
+  float r;
+  memcpy(&r, &b, sizeof r);
+  return r;
+}
+
 /// Linear interpolation from a (t = 0) to b (t = 1).
 constexpr float lerp(float a, float b, float t) { return a + (b - a) * t; }
 

@@ -8,7 +8,6 @@
 
 #include <math.h>
 #include <stdint.h>
-#include <string.h>
 
 #include "../control/pid.h"
 #include "../core/angle.h"
@@ -440,16 +439,6 @@ class MotionPlanner {
   uint8_t head_ = 0, count_ = 0;
   uint32_t periodUs_ = 10000;  // firstStepUs(PlannerConfig().controlPeriodS) (a unit test checks)
   float accelS2PerCm_ = 1.0f / 10.0f;  // 1 / accelCmS2 (the default's), for the timeouts: one division less
-
-  // x + x to the bit: for a normal value short of overflow one integer addition to the exponent,
-  // where a float addition is a library call on AVR.
-  ENCODERLESS_AVR_NOINLINE static float twice(float x) {
-    if (magnitudeBits(x) - 0x00800000UL >= 0x7E800000UL) return x + x;  // 0, subnormal, huge, inf, NaN
-    const uint32_t b = bitsOf(x) + 0x00800000UL;
-    float r;
-    memcpy(&r, &b, sizeof r);
-    return r;
-  }
 
   // The smallest whole µs count that elapsedS() does not see as shorter than periodS (>= 0): the
   // gate between control steps as one integer comparison, equal to the float one it replaces.
