@@ -40,6 +40,19 @@ struct Models {
   ~Models() { arduino_sim::costs() = saved; }
 };
 
+// A bare board with a register device at 0x68 and Wire at 400 kHz, attached for one test.
+struct WireRig {
+  BareBoard b;
+  Regs dev;
+  WireRig() {
+    b.i2c().attach(0x68, &dev);
+    arduino_sim::begin(b);
+    Wire.begin();
+    Wire.setClock(400000);
+  }
+  ~WireRig() { arduino_sim::end(); }
+};
+
 void registerRead(uint8_t reg = 0x72) {
   Wire.beginTransmission(0x68);
   Wire.write(reg);
@@ -70,16 +83,10 @@ TEST_CASE("EL_SIM_COMPUTE and EL_SIM_SERVO_PULSE switch the models; on when unse
 TEST_CASE("compute model: each requestFrom costs the driver's work on top of the bus time") {
   for (bool compute : {false, true}) {
     Models m(compute, false);
-    BareBoard b;
-    Regs dev;
-    b.i2c().attach(0x68, &dev);
-    arduino_sim::begin(b);
-    Wire.begin();
-    Wire.setClock(400000);
+    WireRig w;
     registerRead();
     // (2 + 3 bytes) x 25 µs of bus, and with the model the driver's work.
-    CHECK(b.nowUs() == 125u + (compute ? arduino_sim::costs().computeI2cReadUs : 0u));
-    arduino_sim::end();
+    CHECK(w.b.nowUs() == 125u + (compute ? arduino_sim::costs().computeI2cReadUs : 0u));
   }
 }
 
@@ -87,20 +94,14 @@ TEST_CASE("compute model: a FIFO data read also costs its samples' work, other r
   Models m(true, false);
   const arduino_sim::Costs& c = arduino_sim::costs();
   REQUIRE(c.computeFifoReadUs > 0u);
-  BareBoard b;
-  Regs dev;
-  b.i2c().attach(0x68, &dev);
-  arduino_sim::begin(b);
-  Wire.begin();
-  Wire.setClock(400000);
+  WireRig w;
   registerRead(0x72);  // FIFO_COUNT
-  const uint64_t count = b.nowUs();
+  const uint64_t count = w.b.nowUs();
   registerRead(arduino_sim::Costs::kFifoRegister);
-  CHECK(b.nowUs() - count == count + c.computeFifoReadUs);
-  const uint64_t fifo = b.nowUs();
+  CHECK(w.b.nowUs() - count == count + c.computeFifoReadUs);
+  const uint64_t fifo = w.b.nowUs();
   registerRead(0x3A);  // INT_STATUS: a register read like the count's
-  CHECK(b.nowUs() - fifo == count);
-  arduino_sim::end();
+  CHECK(w.b.nowUs() - fifo == count);
 }
 
 TEST_CASE("compute model: each micros() brings the polling since the last clock read, before the read") {
