@@ -5,10 +5,11 @@
 // You need a flat, light, matt wall and a ruler. Open the Serial Monitor at 115200 baud. For each
 // distance the sketch asks for, place the robot with the sensor's lens that far from the wall,
 // facing it squarely, then press Enter (with "No line ending", type any letter and Send). It reads
-// the sensor for 5 s and keeps the median. Type s to skip a distance, f to fit with what you have.
-// It then prints the two-point fit (the thesis's: 10 and 40 cm), the least-squares fit over
-// 10-60 cm, the error table, and the line "K=... C=... max_error_10_40_cm=..." of the better one
-// (the same as extras/tools/fit-ir prints for a logged table); type y to store it in EEPROM.
+// the sensor for 5 s and keeps the median of its 100 ms means (a mean resolves below one ADC count).
+// Type s to skip a distance, f to fit with what you have. It then prints the two-point fit (the
+// thesis's: 10 and 40 cm), the least-squares fit over 10-60 cm, the error table, and the line
+// "K=... C=... max_error_10_40_cm=..." of the better one (the same as extras/tools/fit-ir prints
+// for a logged table); type y to store it in EEPROM.
 #include <Encoderless.h>
 
 using namespace encoderless;
@@ -17,7 +18,7 @@ const uint8_t kIrPin = A0;  // the GNBot's IR pin
 const float kDistancesCm[] = {10, 15, 20, 25, 30, 40, 50, 60};
 const uint8_t kCount = sizeof(kDistancesCm) / sizeof(kDistancesCm[0]);
 const uint32_t kMeasureUs = 5000000;  // readings per distance
-const uint32_t kKeepEveryUs = 100000;  // one filtered reading kept per 100 ms (~2.6 sensor updates)
+const uint32_t kKeepEveryUs = 100000;  // one mean kept per 100 ms (~2.6 sensor cycles)
 const uint8_t kKeep = 50;
 
 AnalogPin irPin(kIrPin);
@@ -30,6 +31,8 @@ uint8_t points = 0;
 uint8_t next = 0;  // index into kDistancesCm
 float kept[kKeep];
 uint8_t keptCount = 0;
+float windowVolts = 0;  // sum of the raw samples since the last kept value
+uint8_t windowSamples = 0;
 uint16_t worstSpread = 0;
 bool absent = false;
 uint32_t startUs = 0, lastKeepUs = 0;
@@ -172,7 +175,7 @@ void setup() {
 
 void loop() {
   const uint32_t now = micros();
-  ir.update(now);
+  const bool sampled = ir.update(now);
   switch (state) {
     case kAsk:
       if (next >= kCount) {
@@ -194,6 +197,8 @@ void loop() {
         state = kFit;
       } else {
         keptCount = 0;
+        windowVolts = 0;
+        windowSamples = 0;
         worstSpread = 0;
         absent = false;
         startUs = lastKeepUs = now;
@@ -202,12 +207,18 @@ void loop() {
       break;
     }
     case kMeasure:
+      if (sampled) {  // every raw sample counts: the mean of a window resolves below one count
+        windowVolts += ir.newestVolts();
+        ++windowSamples;
+      }
       if (ir.isFresh(now) && now - lastKeepUs >= kKeepEveryUs && keptCount < kKeep) {
         lastKeepUs = now;
         // Volts, not distance: the model is what is being fitted. Only a pin at a rail is refused.
         if (ir.status() == Status::SensorAbsent) absent = true;
         if (ir.spreadRaw() > worstSpread) worstSpread = ir.spreadRaw();
-        kept[keptCount++] = ir.volts();
+        if (windowSamples > 0) kept[keptCount++] = windowVolts / windowSamples;
+        windowVolts = 0;
+        windowSamples = 0;
       }
       if (now - startUs < kMeasureUs) break;
       if (absent || keptCount < 5) {
@@ -222,7 +233,7 @@ void loop() {
       Serial.print(cm[points], 0);
       Serial.print(F(" cm: "));
       Serial.print(volts[points], 3);
-      Serial.print(F(" V (median of "));
+      Serial.print(F(" V (median of 100 ms means: "));
       Serial.print(keptCount);
       Serial.print(F("; largest spread in a 40 ms window: "));
       Serial.print(worstSpread);

@@ -6,6 +6,8 @@
 #include <doctest/doctest.h>
 #include <math.h>
 
+#include <vector>
+
 #include "encoderless/sense/fold_back_guard.h"
 #include "encoderless/sense/sharp_ir.h"
 #include "encoderless/sense/sharp_ir_fit.h"
@@ -216,6 +218,29 @@ TEST_CASE("SharpIr: the median rejects spikes shorter than half the window") {
   for (int i = 0; i < 3; ++i) ir.update(t += 10000);
   CHECK(ir.status() == Status::SensorAbsent);
   CHECK(ir.spreadRaw() > 500);
+}
+
+TEST_CASE("SharpIr: newestVolts is the last raw sample unfiltered, so means over many resolve below a count") {
+  FakeAnalog adc;
+  SharpIr<FakeAnalog> ir(adc);
+  ir.begin(0);
+  // A sensor output of 200.25 counts with noise dithering it: three samples in four read 200,
+  // one reads 201. The median of five is 200 whatever the order; the mean of the samples is 200.25.
+  const std::vector<uint16_t> script = {200, 201, 200, 200, 200, 201, 200, 200, 200, 201, 200, 200};
+  adc.setScript(script);
+  uint32_t t = 0;
+  double sum = 0;
+  size_t n = 0;
+  for (int i = 0; i < 2000 && n < script.size(); ++i, t += 1000) {
+    if (!ir.update(t)) continue;
+    CHECK(ir.newestVolts() == float(script[n]) * 5.0f / 1024.0f);
+    sum += ir.newestVolts();
+    ++n;
+  }
+  REQUIRE(n == script.size());
+  CHECK(ir.medianRaw() == 200);
+  CHECK(sum / double(n) == doctest::Approx(200.25 * 5.0 / 1024.0).epsilon(1e-6));
+  CHECK(ir.volts() == doctest::Approx(200.0f * 5.0f / 1024.0f));
 }
 
 TEST_CASE("SharpIr: statuses follow the filtered reading") {

@@ -92,6 +92,10 @@ class SharpIr {
     return sorted(s);
   }
   float volts() const { return detail::sharpCountsToVolts(medianRaw(), adc_.maxRaw(), adc_.referenceVolts()); }
+  /// The sample update() took last, in volts, unfiltered. For averaging over many of the sensor's
+  /// own cycles (a calibration point): one count is ~5 mV and the sensor's noise ~30 mV, so a mean
+  /// over several cycles resolves what a median of counts cannot.
+  float newestVolts() const { return detail::sharpCountsToVolts(raw_[0], adc_.maxRaw(), adc_.referenceVolts()); }
   /// Largest minus smallest raw count in the window: a few tens normally (GNBot logs: 12-20);
   /// hundreds hint at a floating (unplugged) input. 0 before the window is full.
   uint16_t spreadRaw() const {
