@@ -22,6 +22,16 @@ class Board {
   virtual void servoWrite(uint8_t pin, uint16_t pulseUs) = 0;
   /// The pin stops sending pulses (a continuous-rotation servo then stops).
   virtual void servoStop(uint8_t pin) = 0;
+  /// One pulse of this width (µs) has just ended on the pin: a servo acts on a pulse when it has
+  /// seen all of it, so it acts on this one now (and keeps doing so until the next pulse or
+  /// servoStop). The firmware harness and the native runtime's pulse train (Costs::servoPulse)
+  /// call it at every falling edge. A board without a pulse model takes it as a servoWrite.
+  virtual void servoPulse(uint8_t pin, uint16_t pulseUs) { servoWrite(pin, pulseUs); }
+  /// Where the native runtime's pulse train puts its 20 ms frames after the Servo timer starts:
+  /// this many µs (0..19,999) after the Servo library's own first frame. 0 is the library as it
+  /// is; the virtual robot takes its left servo's frame phase, which stands for the phase between
+  /// the MPU6050's own sample clock and the AVR's timer (a random one in --population).
+  virtual uint32_t servoFramePhaseUs() const { return 0; }
   /// One 10-bit conversion (0..1023, 5 V reference) of analog channel 0..15 (A0 = channel 0).
   virtual uint16_t analogRead(uint8_t channel) = 0;
   /// Level of a digital input pin (1 = HIGH). Unconnected pins with pull-up read 1.

@@ -1,5 +1,6 @@
 #include "robot_board.h"
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 
@@ -15,6 +16,20 @@ void RobotBoard::servoWrite(uint8_t pin, uint16_t pulseUs) {
   if (pin == p.leftServo) world_.servoWrite(Side::Left, pulseUs);
   else if (pin == p.rightServo) world_.servoWrite(Side::Right, pulseUs);
   else ++stray_;
+}
+
+void RobotBoard::servoPulse(uint8_t pin, uint16_t pulseUs) {
+  const RobotPins& p = world_.robot().pins;
+  pulses_[pin] = pulseUs;
+  if (pin == p.leftServo) world_.servoPulse(Side::Left, pulseUs);
+  else if (pin == p.rightServo) world_.servoPulse(Side::Right, pulseUs);
+  else ++stray_;
+}
+
+uint32_t RobotBoard::servoFramePhaseUs() const {
+  const ServoParams& s = world_.robot().left;
+  if (!(s.framePeriodMs > 0) || !(s.framePhaseMs > 0)) return 0;
+  return uint32_t(std::llround(std::fmod(s.framePhaseMs, s.framePeriodMs) * 1000.0));
 }
 
 void RobotBoard::servoStop(uint8_t pin) {

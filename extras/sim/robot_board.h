@@ -1,5 +1,5 @@
 // sim::Board on top of the virtual robot's World: servo pins drive the servo models (by the robot
-// file's pins), the IR ranger is on its analog channel, the MPU6050 model sits on the world's I2C
+// file's pins; servoWrite through the models' own frames, servoPulse at once), the IR ranger is on its analog channel, the MPU6050 model sits on the world's I2C
 // bus, a push button on its digital pin (active low, pull-up), 4 KB of EEPROM (optionally loaded
 // from and saved to a file), serial output collected in a string (and optionally echoed to
 // stdout) and serial input from a scripted string. Host-only (C++17).
@@ -30,6 +30,9 @@ class RobotBoard : public Board {
   void advanceTo(uint64_t simUs) override;
   void servoWrite(uint8_t pin, uint16_t pulseUs) override;
   void servoStop(uint8_t pin) override;
+  void servoPulse(uint8_t pin, uint16_t pulseUs) override;
+  /// The left servo's frame_phase_ms (mod its frame period), in µs.
+  uint32_t servoFramePhaseUs() const override;
   uint16_t analogRead(uint8_t channel) override;
   int digitalRead(uint8_t pin) override;
   encoderless::fakes::FakeI2cBus& i2c() override { return world_.i2c(); }

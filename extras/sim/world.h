@@ -62,8 +62,10 @@ class World {
   // --- actuators ---
   /// Pulses of this width from the servo's next 20 ms frame on.
   void servoWrite(Side s, uint16_t pulseUs) { servo_[int(s)].command(pulseUs); }
-  /// No more pulses from the next frame on (the servo stops).
+  /// No more pulses from the next frame on (the servo stops; at once after servoPulse()).
   void servoStop(Side s) { servo_[int(s)].stop(); }
+  /// A pulse of this width has just ended (now): the servo acts on it from now (ServoModel::pulse).
+  void servoPulse(Side s, uint16_t pulseUs) { servo_[int(s)].pulse(pulseUs, nowUs_); }
   const ServoModel& servo(Side s) const { return servo_[int(s)]; }
 
   // --- time ---

@@ -77,7 +77,7 @@ struct AvrHarness::PinWatch {
   bool servo = false, profile = false, step = false;
   int level = 0;
   bool sawRise = false;
-  bool active = false;               // pulses are arriving (servoWrite sent, servoStop not yet)
+  bool active = false;               // pulses are arriving (servoPulse sent, servoStop not yet)
   uint64_t riseCycle = 0, lastRiseCycle = 0, lastFallCycle = 0;
   uint64_t twiAtRise = 0, missingAtRise = 0, stepsAtRise = 0;
   avr_irq_t* irq = nullptr;
@@ -370,7 +370,7 @@ void AvrHarness::onPinEdge(uint8_t arduinoPin, uint32_t value) {
     ++st.widthsUs[lround(us)];
     if (!opt_.pulsesCsv.empty()) res_.pulseLog.push_back({w->riseCycle, arduinoPin, us});
     advanceWorld();
-    board_.servoWrite(arduinoPin, uint16_t(lround(us)));
+    board_.servoPulse(arduinoPin, uint16_t(lround(us)));
     w->active = true;
     w->lastFallCycle = c;
   }

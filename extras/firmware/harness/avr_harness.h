@@ -1,9 +1,9 @@
 // Firmware in the loop: runs an Arduino ELF on a simulated ATmega328P (Uno) or ATmega2560 (Mega)
 // at 16 MHz with libsimavr, wired to a sim::Board (the virtual robot, or a simpler test board):
 // UART0 to stdout, ADC conversions answered from Board::analogRead, servo pulses measured from pin
-// edges and fed to Board::servoWrite, a TWI slave that routes bytes to the I2C device models on
-// Board::i2c(), digital inputs driven from Board::digitalRead, EEPROM persisted in a file, and
-// simulated time taken from the cycle counter. Host-only (C++17).
+// edges and fed to Board::servoPulse at their falling edges, a TWI slave that routes bytes to the
+// I2C device models on Board::i2c(), digital inputs driven from Board::digitalRead, EEPROM
+// persisted in a file, and simulated time taken from the cycle counter. Host-only (C++17).
 #ifndef ENCODERLESS_FIRMWARE_AVR_HARNESS_H
 #define ENCODERLESS_FIRMWARE_AVR_HARNESS_H
 
@@ -28,7 +28,7 @@ struct HarnessOptions {
   double seconds = 10.0;            // limit of simulated time
   std::string until;                // stop after a UART line containing this ("" = no marker)
   std::string eepromFile;           // loaded before the run (if it exists), saved after ("" = none)
-  std::vector<uint8_t> servoPins{7, 6};  // Arduino pins whose pulses go to Board::servoWrite
+  std::vector<uint8_t> servoPins{7, 6};  // Arduino pins whose pulses go to Board::servoPulse
   // Board::servoStop once no pulse has risen for this many frame periods (the pin's measured
   // rising-edge period, 20 ms until one is seen): a servo stops driving when its next pulse is
   // missing, so a little over one frame.

@@ -3,8 +3,10 @@
 // clamps to [min, max], write() below MIN_PULSE_WIDTH is an angle 0..180 mapped onto [min, max],
 // detach() stops the pulses. With the compute model (arduino_sim::Costs::compute) a write costs
 // the AVR's time for the call and for the computation before it (a repeat, the computation only);
-// with Costs::servoPulse the width reaches the servo model when its pulse has ended (its own
-// width later).
+// with Costs::servoPulse the runtime makes the AVR Servo library's pulse train (one timer, 20 ms
+// frames from the first attach, channels one after the other in the order the Servo objects were
+// made, each pulse with the width its channel had at its rise) and hands each pulse to the board
+// when it ends (Board::servoPulse); a detached servo stops when its next pulse is missing.
 #ifndef ARDUINO_SIM_SERVO_H
 #define ARDUINO_SIM_SERVO_H
 

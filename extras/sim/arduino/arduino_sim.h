@@ -99,10 +99,15 @@ struct Costs {
   uint32_t computeServoCallUs = 3;
 
   // ---- when a servo acts on a written width ----
-  /// On unless EL_SIM_SERVO_PULSE=0: a written width reaches the servo model (Board::servoWrite)
-  /// that many µs later, its own width: a servo measures a pulse and acts on it at its falling
-  /// edge, while the simulator's servo model latches a width at the start of its frame (the
-  /// firmware harness sends each pulse at its falling edge). Off: at once.
+  /// On unless EL_SIM_SERVO_PULSE=0: Servo makes the AVR Servo library's pulse train
+  /// (extras/libraries/Servo: one timer started at an attach while none is attached, its first
+  /// frame 50 µs later (plus Board::servoFramePhaseUs()), frames every 20 ms, the channels that
+  /// were attached in this run one after the other in the order the Servo objects were made, a
+  /// detached one keeping its slot), each pulse with the width its channel had at its rise, and
+  /// hands each to the board when it ends (Board::servoPulse), as the firmware harness does; a
+  /// detach cuts a pulse that is rising and the servo stops 22 ms after its last rise (its next
+  /// pulse missing, the harness's rule). Off: widths and stops reach the board at once
+  /// (Board::servoWrite / servoStop, the servo model's own frames).
   bool servoPulse = switchFromEnvironment("EL_SIM_SERVO_PULSE");
 
   static bool computeModelDefault() { return switchFromEnvironment("EL_SIM_COMPUTE"); }

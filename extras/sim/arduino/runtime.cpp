@@ -53,15 +53,32 @@ struct State {
   uint8_t analogRef = DEFAULT;
   // random: the Park-Miller "minimal standard" generator (what avr-libc's random() is)
   uint32_t rng = 1;
-  // servo widths on their way to the board (Costs::servoPulse), in delivery order
-  struct PendingServo {
-    uint64_t atUs;
-    uint8_t pin;
-    uint16_t us;
+  // The Servo library's pulse train (Costs::servoPulse): one timer pulses the channels one after
+  // the other in frames of kServoFrameUs, channel k rising where channel k-1 falls; a channel's
+  // pulse has the width the channel had at its rise and reaches the board at its fall.
+  struct ServoChannel {
+    uint8_t pin = 0;
+    bool inRun = false;     // attached at least once since begin(): it has its slot in the frame
+    bool attached = false;
+    bool driving = false;   // its pulse now rising was started while attached (a detach cuts it)
+    uint16_t us = 1500;     // its width now (what its next rise takes)
+    bool rose = false;
+    uint64_t lastRiseUs = 0;
+    bool stopDue = false;   // detached: the servo stops once its next pulse is missing
+    uint64_t stopAtUs = 0;
   };
-  static const uint8_t kPending = 16;
-  PendingServo pending[kPending] = {};
-  uint8_t pendingHead = 0, pendingCount = 0;
+  ServoChannel servo[MAX_SERVOS];
+  bool trainRunning = false;
+  uint64_t trainNextUs = 0;    // the next edge: the current pulse's fall, or the next frame's start
+  uint64_t frameStartUs = 0;
+  int trainChannel = -1;       // the channel whose pulse ends at trainNextUs; -1: the idle gap
+  uint8_t stopsDue = 0;        // channels with stopDue set
+  // The attach that started the train (progressCount() right after it, its channel) while its
+  // first frame is still to come: ServoPin writes right after an attach, and on the AVR the
+  // computation the compute model charges at that write came before the attach.
+  uint64_t trainStartProgress = ~uint64_t(0);
+  int trainStartChannel = -1;
+  uint16_t trainWidthUs = 0;   // that pulse's width
   // the compute model's servo steps
   uint64_t servoProgress = ~uint64_t(0);  // progressCount() after the last servo write
   uint64_t servoStepUs = 0;               // when the last step's first write came
@@ -95,16 +112,61 @@ void spendNs(uint64_t ns) {
   spend(us);
 }
 
-// Hands the board every pending servo width due at or before upToUs, at its own time.
-void deliverServos(uint64_t upToUs) {
+// The pulse train's constants, the AVR Servo library's (extras/libraries/Servo): the first frame
+// starts 50 µs after the timer (its shortest time ahead), frames are REFRESH_INTERVAL apart unless
+// the pulses fill them (then 50 µs after the last fall). A detached servo stops when its next
+// pulse is missing: 1.1 frames after its last rise, as the firmware harness decides.
+const uint64_t kServoFrameUs = 20000, kServoAheadUs = 50, kServoMissingUs = 22000;
+
+// The next attached-this-run channel after `from` (-1 = from the start), or -1.
+int nextServoChannel(int from) {
   State& s = st();
-  while (s.pendingCount) {
-    const State::PendingServo& p = s.pending[s.pendingHead];
-    if (p.atUs > upToUs) break;
-    if (p.atUs > s.board->nowUs()) s.board->advanceTo(p.atUs);
-    s.board->servoWrite(p.pin, p.us);
-    s.pendingHead = uint8_t((s.pendingHead + 1) % State::kPending);
-    --s.pendingCount;
+  for (int c = from + 1; c < MAX_SERVOS; ++c)
+    if (s.servo[c].inRun) return c;
+  return -1;
+}
+
+// Works off the pulse train's edges and the detached servos' stops up to upToUs, each at its own
+// time (the board advanced to it first).
+void runServos(uint64_t upToUs) {
+  State& s = st();
+  for (;;) {
+    uint64_t at = s.trainRunning ? s.trainNextUs : ~uint64_t(0);
+    int stopCh = -1;
+    if (s.stopsDue)
+      for (int c = 0; c < MAX_SERVOS; ++c)
+        if (s.servo[c].stopDue && s.servo[c].stopAtUs < at) at = s.servo[c].stopAtUs, stopCh = c;
+    if (at > upToUs) return;
+    if (at > s.board->nowUs()) s.board->advanceTo(at);
+    if (stopCh >= 0) {
+      s.servo[stopCh].stopDue = false;
+      --s.stopsDue;
+      s.board->servoStop(s.servo[stopCh].pin);
+      continue;
+    }
+    int next;
+    if (s.trainChannel >= 0) {  // the current pulse falls
+      State::ServoChannel& ch = s.servo[s.trainChannel];
+      if (ch.driving) s.board->servoPulse(ch.pin, s.trainWidthUs);
+      ch.driving = false;
+      next = nextServoChannel(s.trainChannel);
+    } else {  // a frame starts
+      s.frameStartUs = at;
+      next = nextServoChannel(-1);
+    }
+    if (next >= 0) {
+      State::ServoChannel& ch = s.servo[next];
+      ch.driving = ch.attached;
+      ch.rose = true;
+      ch.lastRiseUs = at;
+      s.trainChannel = next;
+      s.trainWidthUs = ch.us;
+      s.trainNextUs = at + ch.us;
+    } else {
+      s.trainChannel = -1;
+      const uint64_t used = at - s.frameStartUs;
+      s.trainNextUs = s.frameStartUs + (used + kServoAheadUs < kServoFrameUs ? kServoFrameUs : used + kServoAheadUs);
+    }
   }
 }
 
@@ -129,7 +191,12 @@ void begin(sim::Board& board) {
   }
   s.analogRef = DEFAULT;
   s.rng = 1;
-  s.pendingHead = s.pendingCount = 0;
+  for (State::ServoChannel& c : s.servo) c = State::ServoChannel();
+  s.trainRunning = false;
+  s.trainChannel = -1;
+  s.stopsDue = 0;
+  s.trainStartProgress = ~uint64_t(0);
+  s.trainStartChannel = -1;
   s.servoProgress = ~uint64_t(0);
   s.servoStepSeen = false;
   Serial.resetForRun();
@@ -160,48 +227,104 @@ void spend(uint64_t us) {
   sim::Board& b = board();
   uint64_t target = b.nowUs() + us;
   if (s.running && s.deadlineUs && target >= s.deadlineUs) {
-    deliverServos(s.deadlineUs);
+    runServos(s.deadlineUs);
     if (s.deadlineUs > b.nowUs()) b.advanceTo(s.deadlineUs);
     s.stop = true;
     s.stopReason = "time limit";
     throw StopSketch{s.stopReason};
   }
-  deliverServos(target);
+  runServos(target);
   if (target > b.nowUs()) b.advanceTo(target);
   checkStop();
 }
 
-// A width for the board now, or (Costs::servoPulse) when its pulse has ended.
-static void sendServo(uint8_t pin, uint16_t us) {
+// The Servo library's first frame after its timer starts now (plus the board's phase).
+static uint64_t firstFrameUs() {
+  State& s = st();
+  return s.board->nowUs() + kServoAheadUs + s.board->servoFramePhaseUs() % kServoFrameUs;
+}
+
+// A servo attached (or re-attached) with this width: without the pulse model the board has it
+// at once; with it the channel takes its slot in the pulse train, and the train starts (the
+// library's timer starts at an attach while no channel is attached).
+static void attachServo(uint8_t channel, uint8_t pin, uint16_t us) {
   State& s = st();
   if (!s.costs.servoPulse) {
     s.board->servoWrite(pin, us);
     return;
   }
-  if (s.pendingCount == State::kPending) {  // a sketch writing faster than pulses end: oldest now
-    const State::PendingServo& p = s.pending[s.pendingHead];
-    s.board->servoWrite(p.pin, p.us);
-    s.pendingHead = uint8_t((s.pendingHead + 1) % State::kPending);
-    --s.pendingCount;
+  runServos(s.board->nowUs());
+  State::ServoChannel& ch = s.servo[channel];
+  bool any = false;
+  for (const State::ServoChannel& c : s.servo) any = any || c.attached;
+  if (ch.stopDue) {
+    if (ch.pin != pin) s.board->servoStop(ch.pin);  // moved to another pin
+    ch.stopDue = false;
+    --s.stopsDue;
   }
-  uint64_t at = s.board->nowUs() + us;
-  if (s.pendingCount) {  // never before an earlier write (a shorter pulse after a longer one)
-    const uint64_t last = s.pending[(s.pendingHead + s.pendingCount - 1) % State::kPending].atUs;
-    if (at < last) at = last;
+  ch.pin = pin;
+  ch.us = us;
+  ch.inRun = ch.attached = true;
+  if (!any) {
+    s.trainRunning = true;
+    s.trainChannel = -1;
+    s.trainNextUs = firstFrameUs();
+    s.trainStartProgress = progressCount();
+    s.trainStartChannel = channel;
   }
-  s.pending[(s.pendingHead + s.pendingCount) % State::kPending] = {at, pin, us};
-  ++s.pendingCount;
 }
 
-// A stopped servo gets no width still on its way.
-static void dropServo(uint8_t pin) {
+// A write right after the attach that started the train (nothing between them): its computation
+// is charged at the write, but on the AVR it came before the attach, so the train's first frame
+// waits for it (else it would rise with the width from before the write). Returns true if so; the
+// write then calls servoTrainRestarted() once its computation is charged.
+static bool holdTrainStart(uint8_t channel) {
   State& s = st();
-  uint8_t kept = 0;
-  for (uint8_t i = 0; i < s.pendingCount; ++i) {
-    const State::PendingServo p = s.pending[(s.pendingHead + i) % State::kPending];
-    if (p.pin != pin) s.pending[(s.pendingHead + kept++) % State::kPending] = p;
+  if (!s.costs.servoPulse || !s.trainRunning || s.trainStartChannel != channel ||
+      s.trainStartProgress != progressCount())
+    return false;
+  s.trainNextUs = ~uint64_t(0);
+  return true;
+}
+
+static void servoTrainRestarted() {
+  State& s = st();
+  s.trainNextUs = firstFrameUs();
+  s.trainStartProgress = ~uint64_t(0);
+}
+
+// A new width: without the pulse model the board has it at once; with it the channel's next rise
+// takes it.
+static void sendServo(uint8_t channel, uint8_t pin, uint16_t us) {
+  State& s = st();
+  if (!s.costs.servoPulse) {
+    s.board->servoWrite(pin, us);
+    return;
   }
-  s.pendingCount = kept;
+  runServos(s.board->nowUs());
+  s.servo[channel].us = us;
+}
+
+// A detach: without the pulse model the servo stops at once; with it a pulse now rising is cut
+// (the servo never sees it) and the servo stops when its next pulse is missing. The channel keeps
+// its slot (the library's timer still counts its width); with no channel attached the timer stops.
+static void detachServo(uint8_t channel, uint8_t pin) {
+  State& s = st();
+  if (!s.costs.servoPulse) {
+    s.board->servoStop(pin);
+    return;
+  }
+  runServos(s.board->nowUs());
+  State::ServoChannel& ch = s.servo[channel];
+  ch.attached = ch.driving = false;
+  if (!ch.stopDue) ++s.stopsDue;
+  ch.stopDue = true;
+  const uint64_t now = s.board->nowUs();
+  ch.stopAtUs = ch.rose && ch.lastRiseUs + kServoMissingUs > now ? ch.lastRiseUs + kServoMissingUs : now;
+  bool any = false;
+  for (const State::ServoChannel& c : s.servo) any = any || c.attached;
+  if (!any) s.trainRunning = false;
+  runServos(s.board->nowUs());  // a servo that never pulsed stops now
 }
 
 void spendUntil(uint64_t simUs) {
@@ -781,7 +904,7 @@ uint8_t Servo::attach(int pin, int minUs, int maxUs) {
   if (arduino_sim::attached()) {
     if (pin_ < NUM_DIGITAL_PINS) st().mode[pin_] = OUTPUT;
     (void)board();
-    arduino_sim::sendServo(pin_, pulseUs_);
+    arduino_sim::attachServo(channel_, pin_, pulseUs_);
   }
   return channel_;
 }
@@ -790,8 +913,8 @@ void Servo::detach() {
   if (!attached_) return;
   attached_ = false;
   if (arduino_sim::attached()) {
-    arduino_sim::dropServo(pin_);
-    board().servoStop(pin_);
+    (void)board();
+    arduino_sim::detachServo(channel_, pin_);
   }
 }
 
@@ -828,9 +951,11 @@ void Servo::writeMicroseconds(int us) {
   if (us < minUs_) us = minUs_;
   if (us > maxUs_) us = maxUs_;
   const bool charge = arduino_sim::attached() && st().costs.compute;
+  const bool held = attached_ && arduino_sim::attached() && arduino_sim::holdTrainStart(channel_);
   if (charge) chargeServoCommand();
   pulseUs_ = uint16_t(us);
-  if (attached_ && arduino_sim::attached()) arduino_sim::sendServo(pin_, pulseUs_);
+  if (attached_ && arduino_sim::attached()) arduino_sim::sendServo(channel_, pin_, pulseUs_);
+  if (held) arduino_sim::servoTrainRestarted();
   if (charge) {
     spend(st().costs.computeServoCallUs);
     st().servoProgress = arduino_sim::progressCount();

@@ -59,6 +59,10 @@ Member randomise(const sim::RobotConfig& base, uint32_t seed) {
   m.cfg.ir.cV *= u(0.9, 1.1);
   // The servos' 50 Hz frames start whenever the robot was switched on (one timer pulses both, one
   // after the other: they keep their offset). Drawn last, so the other draws stay what they were.
+  // The native runtime's pulse train (Costs::servoPulse) takes the left servo's phase as its
+  // frames' offset from the Servo timer's start (Board::servoFramePhaseUs): the phase between
+  // the MPU6050's own sample clock and the AVR's timer, which the simulator's clocks would
+  // otherwise fix.
   const double phaseMs = u(0, 20);
   for (sim::ServoParams* s : {&m.cfg.left, &m.cfg.right}) s->framePhaseMs = fmod(s->framePhaseMs + phaseMs, s->framePeriodMs);
   m.cfg.seed = seed;

@@ -72,24 +72,60 @@ double ServoModel::steadyWheelRadS(double pulseUs) const { return p_.mount * toS
 void ServoModel::command(uint16_t pulseUs) {
   commanded_ = true;
   cmdUs_ = pulseUs;
+  pulsed_ = pulsePending_ = false;
 }
 
-void ServoModel::stop() { commanded_ = false; }
+void ServoModel::stop() {
+  commanded_ = false;
+  if (pulsed_) {
+    // The caller knows the pulses have ceased (a missing one, a detach): no frame to wait for.
+    pulsed_ = pulsePending_ = false;
+    latch(0);
+  }
+}
+
+void ServoModel::pulse(uint16_t widthUs, uint64_t endUs) {
+  // One pulse per frame reaches a step at most, unless steps are longer than a frame: an older
+  // one still waiting acts now.
+  if (pulsePending_) latch(pulseUs_);
+  pulsed_ = pulsePending_ = true;
+  commanded_ = true;
+  cmdUs_ = pulseUs_ = widthUs;
+  pulseEndUs_ = endUs;
+}
+
+void ServoModel::latch(uint16_t w) {
+  if (w != latchedUs_) {
+    latchedUs_ = w;
+    target_ = w ? steadyWheelRadS(w) : 0.0;
+  }
+}
 
 void ServoModel::advance(uint64_t nowUs, double dtS) {  // nowUs = the step's start
   if (nowUs >= nextFrameUs_) {
-    // Every frame that started up to now latches the current command; only the last one matters.
+    // Every frame that started up to now latches the current command; only the last one matters
+    // (while pulses drive the servo the frames pass unused).
     const uint64_t n = (nowUs - nextFrameUs_) / frameUs_ + 1;
     nextFrameUs_ += n * frameUs_;
-    const uint16_t w = commanded_ ? cmdUs_ : 0;
-    if (w != latchedUs_) {
-      latchedUs_ = w;
-      target_ = w ? steadyWheelRadS(w) : 0.0;
+    if (!pulsed_) latch(commanded_ ? cmdUs_ : 0);
+  }
+  if (pulsePending_) {
+    const double intoS = pulseEndUs_ > nowUs ? double(pulseEndUs_ - nowUs) * 1e-6 : 0.0;
+    if (intoS < dtS) {
+      pulsePending_ = false;
+      if (intoS > 0 && pulseUs_ != latchedUs_) {
+        // The pulse ends inside the step: the old width up to its end, the new one after it.
+        rate_ += (target_ - rate_) * lagFactor(intoS);
+        latch(pulseUs_);
+        rate_ += (target_ - rate_) * lagFactor(dtS - intoS);
+        return;
+      }
+      latch(pulseUs_);
     }
   }
   if (dtS != alphaDt_) {
     alphaDt_ = dtS;
-    alpha_ = p_.lagMs > 0 ? 1.0 - std::exp(-dtS * 1000.0 / p_.lagMs) : 1.0;
+    alpha_ = lagFactor(dtS);
   }
   rate_ += (target_ - rate_) * alpha_;
 }

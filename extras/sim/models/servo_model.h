@@ -1,12 +1,16 @@
 // A continuous-rotation servo driving one wheel: pulse width -> wheel shaft speed, either from a
 // parametric curve (dead band, slope at the band edge, saturation, per-direction values) or from a
-// measured table (pulse -> rate), with 50 Hz frames (a new width takes effect at the next frame),
-// a first-order lag, and "no pulses = stopped". Host-only (C++17).
+// measured table (pulse -> rate), a first-order lag, and "no pulses = stopped". Two inputs: pulses
+// (pulse(): a pulse of W µs ended at t, acted on from t, as a servo's electronics act on a pulse
+// when it ends; the firmware harness and the native runtime's pulse train), or a width to send
+// (command(): the model makes its own 50 Hz frames and a new width acts from the next frame's
+// start; for tests and rigs that drive the world's servos directly). Host-only (C++17).
 #ifndef ENCODERLESS_SIM_MODELS_SERVO_MODEL_H
 #define ENCODERLESS_SIM_MODELS_SERVO_MODEL_H
 
 #include <stdint.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -58,10 +62,17 @@ class ServoModel {
 
   /// From the next frame on, send pulses of this width.
   void command(uint16_t pulseUs);
-  /// From the next frame on, send no pulses (the servo stops).
+  /// From the next frame on, send no pulses (the servo stops). After pulses: the servo stops now
+  /// (from the step that holds the call; a pulse still to act is dropped).
   void stop();
+  /// A pulse of this width ended at endUs (>= the start of the step not yet taken): the servo acts
+  /// on it from endUs (within a step, the lag runs on the old width up to endUs, on the new one
+  /// after it) and holds it until the next pulse or stop(). The model's own frames are left until
+  /// the next command().
+  void pulse(uint16_t widthUs, uint64_t endUs);
   /// One step of dtS starting at stepStartUs: a frame that started at or before stepStartUs latches
-  /// the command; then the lag moves the speed toward the latched width's response.
+  /// the command (or a pulse that ended in the step acts from its end); then the lag moves the
+  /// speed toward the latched width's response.
   void advance(uint64_t stepStartUs, double dtS);
 
   /// Current wheel shaft speed, rad/s, positive = forward.
@@ -70,6 +81,8 @@ class ServoModel {
   uint16_t commandedUs() const { return cmdUs_; }
   /// Width the servo is acting on (0 = no pulses seen in the last frame).
   uint16_t latchedUs() const { return latchedUs_; }
+  /// True while the servo is driven by pulse() (not by its own frames).
+  bool pulsed() const { return pulsed_; }
   const ServoParams& params() const { return p_; }
 
  private:
@@ -80,6 +93,11 @@ class ServoModel {
   uint64_t nextFrameUs_ = 0, frameUs_ = 20000;
   double target_ = 0, rate_ = 0;
   double alphaDt_ = -1, alpha_ = 1;  // cached lag factor for the last dt
+  bool pulsed_ = false, pulsePending_ = false;
+  uint16_t pulseUs_ = 0;
+  uint64_t pulseEndUs_ = 0;
+  void latch(uint16_t w);
+  double lagFactor(double dtS) const { return p_.lagMs > 0 ? 1.0 - std::exp(-dtS * 1000.0 / p_.lagMs) : 1.0; }
 };
 
 }  // namespace sim

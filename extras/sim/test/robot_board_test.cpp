@@ -33,6 +33,26 @@ TEST_CASE("servo pins drive the servos named by the robot file; stray pins do no
   CHECK(b.nowUs() == 1000000);
 }
 
+TEST_CASE("servo pulses act at once on the servos named by the robot file; the left servo's phase") {
+  RobotConfig cfg = gnbot();
+  cfg.left.framePhaseMs = 27.5;  // mod its 20 ms frames
+  World w(cfg, 1);
+  RobotBoard b(w);
+  CHECK(b.servoFramePhaseUs() == 7500u);
+  b.advanceTo(3400);
+  b.servoPulse(7, 1300);  // left, ended now: acts from 3.4 ms, no frame waited for
+  b.servoPulse(5, 1300);  // nothing there
+  CHECK(b.strayServoWrites() == 1u);
+  b.advanceTo(5000);
+  CHECK(w.servo(Side::Left).latchedUs() == 1300);
+  CHECK(w.servo(Side::Left).wheelRadS() != 0.0);
+  CHECK(w.servo(Side::Right).latchedUs() == 0);
+  CHECK(b.lastPulseUs(7) == 1300);
+  b.servoStop(7);
+  b.advanceTo(6000);
+  CHECK(w.servo(Side::Left).latchedUs() == 0);
+}
+
 TEST_CASE("time advances only when asked, to any microsecond") {
   World w(gnbot(), 1);
   RobotBoard b(w);

@@ -98,6 +98,62 @@ TEST_CASE("50 Hz frames: a width written mid-frame acts from the next frame") {
   CHECK(m.latchedUs() == 1000);
 }
 
+TEST_CASE("a pulse acts from its end, within the step that holds it, not at a later frame") {
+  ServoParams p = parametric();
+  p.lagMs = 25;
+  ServoModel m(p, 3.0, 9.0);  // its own frames at 0, 20, 40 ms: a pulse does not wait for them
+  m.pulse(1000, 5300);  // target 1.8 rad/s from 5.3 ms
+  uint64_t t = 0;
+  for (; t < 5000; t += 1000) m.advance(t, 0.001);
+  CHECK(m.wheelRadS() == 0.0);
+  CHECK(m.latchedUs() == 0);
+  m.advance(t, 0.001);  // the step [5, 6) ms: driven for its last 0.7 ms
+  t += 1000;
+  CHECK(m.latchedUs() == 1000);
+  CHECK(m.wheelRadS() == doctest::Approx(1.8 * (1 - std::exp(-0.7 / 25.0))).epsilon(1e-9));
+  for (; t < 30000; t += 1000) m.advance(t, 0.001);  // 24.7 ms after the pulse's end, a frame between
+  CHECK(m.wheelRadS() == doctest::Approx(1.8 * (1 - std::exp(-24.7 / 25.0))).epsilon(1e-9));
+  CHECK(m.pulsed());
+  // The next pulse, of another width, takes over at its end; an equal one changes nothing.
+  m.pulse(1000, 45300);
+  for (; t < 45000; t += 1000) m.advance(t, 0.001);
+  const double before = m.wheelRadS();
+  m.pulse(1470, 65250);  // inside the dead band
+  for (; t < 65000; t += 1000) m.advance(t, 0.001);
+  CHECK(m.latchedUs() == 1000);
+  CHECK(m.wheelRadS() > before);
+  const double at65 = m.wheelRadS();
+  m.advance(t, 0.001);
+  t += 1000;
+  CHECK(m.latchedUs() == 1470);
+  // 0.25 ms more toward 1.8, then 0.75 ms toward 0
+  const double mid = at65 + (1.8 - at65) * (1 - std::exp(-0.25 / 25.0));
+  CHECK(m.wheelRadS() == doctest::Approx(mid * std::exp(-0.75 / 25.0)).epsilon(1e-9));
+  // stop() after pulses: at once (from the step not yet taken), not at the next frame.
+  m.pulse(1000, t + 100);
+  m.advance(t, 0.001);
+  t += 1000;
+  CHECK(m.latchedUs() == 1000);
+  m.stop();
+  m.advance(t, 0.001);
+  CHECK(m.latchedUs() == 0);
+  CHECK_FALSE(m.pulsed());
+}
+
+TEST_CASE("a command after pulses goes back to the model's own frames") {
+  ServoModel m(parametric(), 3.0, 9.0);
+  m.pulse(1000, 300);
+  m.advance(0, 0.001);
+  CHECK(m.latchedUs() == 1000);
+  m.command(1430);
+  CHECK_FALSE(m.pulsed());
+  m.advance(1000, 0.001);
+  m.advance(19000, 0.001);
+  CHECK(m.latchedUs() == 1000);
+  m.advance(20000, 0.001);
+  CHECK(m.latchedUs() == 1430);
+}
+
 TEST_CASE("measured table: linear interpolation, clamped ends, quantisation floor zeroed") {
   ServoParams p;
   p.useTable = true;

@@ -228,32 +228,143 @@ TEST_CASE("compute model off: servo writes and register reads are free as before
   arduino_sim::end();
 }
 
-TEST_CASE("servo pulse: a written width reaches the servo when its pulse has ended; detach drops it") {
+namespace {
+
+// A bare board that says where the pulse train's frames go.
+struct PhasedBoard : BareBoard {
+  uint32_t phaseUs = 0;
+  uint32_t servoFramePhaseUs() const override { return phaseUs; }
+};
+
+// The times (µs) and widths the Servo library's timer gives: frames kFrame apart from
+// `firstFrame`, channel k rising where channel k-1 falls, each pulse as wide as its channel was at
+// its rise, ending at rise + width.
+struct TrainPulse {
+  uint64_t endUs;
+  uint8_t pin;
+  uint16_t us;
+};
+
+}  // namespace
+
+TEST_CASE("servo pulse: the Servo library's pulse train, each pulse acting at its end with the width it had at its rise") {
   Models m(false, true);
+  PhasedBoard b;
+  arduino_sim::begin(b);
+  const std::vector<BareBoard::ServoEvent>& log = b.servoLog();
+  Servo left, right;  // channels in the order made: left first
+  delay(3);
+  right.attach(6);  // attached first, but the second channel: it still pulses after the left one
+  left.attach(7);
+  left.writeMicroseconds(1300);
+  // The timer started at the first attach (3 ms): its first frame 50 µs later.
+  const uint64_t f0 = 3050;
+  delay(1);
+  CHECK(log.empty());
+  delayMicroseconds(400);  // 4.4 ms: the left pulse (1300, set before the frame) has ended
+  REQUIRE(log.size() == 1u);
+  CHECK(log[0].timeUs == f0 + 1300);
+  CHECK(log[0].pin == 7);
+  CHECK(log[0].pulseUs == 1300);
+  // Now the right channel's pulse is rising (1500 since its attach): a write during it is for its
+  // next pulse, and the left one's next rise takes its new width.
+  right.writeMicroseconds(1700);
+  left.writeMicroseconds(1600);
+  const uint64_t f4 = f0 + 80000;
+  arduino_sim::spendUntil(f4 + 500);  // the fifth frame's left pulse (1600) is rising
+  const std::vector<TrainPulse> want = {
+      {f0 + 1300, 7, 1300},          {f0 + 1300 + 1500, 6, 1500},
+      {f0 + 20000 + 1600, 7, 1600},  {f0 + 20000 + 1600 + 1700, 6, 1700},
+      {f0 + 40000 + 1600, 7, 1600},  {f0 + 40000 + 1600 + 1700, 6, 1700},
+      {f0 + 60000 + 1600, 7, 1600},  {f0 + 60000 + 1600 + 1700, 6, 1700}};
+  REQUIRE(log.size() == want.size());
+  for (size_t i = 0; i < want.size(); ++i) {
+    CAPTURE(i);
+    CHECK(log[i].timeUs == want[i].endUs);
+    CHECK(log[i].pin == want[i].pin);
+    CHECK(log[i].pulseUs == want[i].us);
+  }
+  // A detach while the left pulse is rising cuts it (the servo never sees it); the servo stops
+  // when its next pulse is missing (1.1 frames after its last rise), the right one goes on in its
+  // slot (the left channel's width still counts before it).
+  left.writeMicroseconds(1000);
+  left.detach();
+  arduino_sim::spendUntil(f4 + 22000 - 1);
+  REQUIRE(log.size() == want.size() + 1);
+  CHECK(log.back().timeUs == f4 + 1600 + 1700);  // the right one
+  CHECK(log.back().pin == 6);
+  arduino_sim::spendUntil(f4 + 22000);
+  REQUIRE(log.size() == want.size() + 2);
+  CHECK(log.back().timeUs == f4 + 22000);
+  CHECK(log.back().pin == 7);
+  CHECK(log.back().pulseUs == 0);  // the stop
+  CHECK(b.lastPulseUs(7) == 0);
+  arduino_sim::end();
+}
+
+TEST_CASE("servo pulse: the board's frame phase delays the first frame; a restart after all detached starts a new frame grid") {
+  Models m(false, true);
+  PhasedBoard b;
+  b.phaseUs = 7000;
+  arduino_sim::begin(b);
+  const std::vector<BareBoard::ServoEvent>& log = b.servoLog();
+  Servo s;
+  s.attach(7);  // at 0: the library's first frame at 50 µs, this board's 7 ms later
+  delay(10);
+  REQUIRE(log.size() == 1u);
+  CHECK(log[0].timeUs == 7050u + 1500u);
+  arduino_sim::spendUntil(30000);
+  s.detach();
+  arduino_sim::spendUntil(60000);
+  REQUIRE(log.size() == 3u);  // the pulse of the frame at 27.05 ms, then the stop 22 ms after it
+  CHECK(log[1].timeUs == 27050u + 1500u);
+  CHECK(log[2].timeUs == 27050u + 22000u);
+  CHECK(log[2].pulseUs == 0);
+  s.attach(7);  // the timer starts again: frames from 60.05 + 7 ms
+  arduino_sim::spendUntil(70000);
+  REQUIRE(log.size() == 4u);
+  CHECK(log[3].timeUs == 60000u + 50u + 7000u + 1500u);
+  arduino_sim::end();
+}
+
+TEST_CASE("both models: a servo started from stop pulses with its first width, after the computation") {
+  Models m(true, true);
+  const arduino_sim::Costs& c = arduino_sim::costs();
   BareBoard b;
   arduino_sim::begin(b);
   Servo s;
-  s.attach(7);  // 1500 µs from attach
-  CHECK(b.servoLog().empty());
-  delay(1);
-  CHECK(b.servoLog().empty());  // 1000 < 1500 µs
-  delayMicroseconds(600);
-  REQUIRE(b.servoLog().size() == 1u);
-  CHECK(b.servoLog()[0].timeUs == 1500u);
-  CHECK(b.nowUs() == 1600u);
-  s.writeMicroseconds(2000);
-  s.writeMicroseconds(1000);  // shorter, written later: still not before the first
-  delay(3);
-  REQUIRE(b.servoLog().size() == 3u);
-  CHECK(b.servoLog()[1].timeUs == 3600u);
-  CHECK(b.servoLog()[1].pulseUs == 2000);
-  CHECK(b.servoLog()[2].timeUs == 3600u);
-  CHECK(b.lastPulseUs(7) == 1000);
-  s.writeMicroseconds(1800);
-  s.detach();  // the 1800 µs on its way never arrives
+  s.writeMicroseconds(1700);  // an old width (e.g. the last before a stop)
+  delay(100);                 // a pause: the start is a lone command
+  (void)micros();
+  const uint64_t t0 = b.nowUs();
+  // What ServoPin does for a start: attach, then the command's write at once. On the AVR the
+  // computation charged at the write came before the attach, so the timer's first frame comes
+  // 50 us after that computation and already has the new width.
+  s.attach(7);
+  s.writeMicroseconds(1300);
   delay(5);
-  CHECK(b.lastPulseUs(7) == 0);
-  CHECK(b.servoLog().back().pulseUs == 0);
+  REQUIRE(b.servoLog().size() == 1u);
+  CHECK(b.servoLog()[0].timeUs == t0 + c.computeCommandUs + 50u + 1300u);
+  CHECK(b.servoLog()[0].pulseUs == 1300);
+  arduino_sim::end();
+}
+
+TEST_CASE("servo pulse off: widths and stops reach the board at once") {
+  Models m(false, false);
+  BareBoard b;
+  arduino_sim::begin(b);
+  Servo s;
+  s.attach(7);
+  delay(1);
+  s.writeMicroseconds(1800);
+  REQUIRE(b.servoLog().size() == 2u);
+  CHECK(b.servoLog()[0].timeUs == 0u);
+  CHECK(b.servoLog()[1].timeUs == 1000u);
+  CHECK(b.servoLog()[1].pulseUs == 1800);
+  s.detach();
+  REQUIRE(b.servoLog().size() == 3u);
+  CHECK(b.servoLog()[2].timeUs == 1000u);
+  CHECK(b.servoLog()[2].pulseUs == 0);
   arduino_sim::end();
 }
 
@@ -292,14 +403,20 @@ std::vector<BareBoard::ServoEvent> runToyLoop() {
 TEST_CASE("both models: the same sketch gives the same servo timeline every run") {
   Models m(true, true);
   const std::vector<BareBoard::ServoEvent> a = runToyLoop(), b = runToyLoop();
-  REQUIRE(a.size() > 150u);
+  REQUIRE(a.size() >= 48u);  // the pulse train: two pulses per 20 ms frame over 0.5 s
   REQUIRE(a.size() == b.size());
-  bool same = true;
-  for (size_t i = 0; i < a.size(); ++i)
+  bool same = true, widths = false;
+  for (size_t i = 0; i < a.size(); ++i) {
     same = same && a[i].timeUs == b[i].timeUs && a[i].pin == b[i].pin && a[i].pulseUs == b[i].pulseUs;
+    widths = widths || (a[i].pulseUs != 1500 && a[i].pulseUs != 0);
+  }
   CHECK(same);
-  // Each step takes its computation: the loop period is longer than with the models off.
+  CHECK(widths);  // the loop's widths reached the board
+  // Each step takes its computation: the loop period is longer (fewer writes) than without it.
+  Models computeOnly(true, false);
+  const std::vector<BareBoard::ServoEvent> d = runToyLoop();
   Models off(false, false);
   const std::vector<BareBoard::ServoEvent> c = runToyLoop();
-  CHECK(c.size() > a.size());
+  CHECK(d.size() > 150u);
+  CHECK(c.size() > d.size());
 }
