@@ -58,15 +58,16 @@ class Robot {
   /// moves the gyro bias is refreshed (zero-velocity update). Returns the planner's status
   /// (Busy while moving, Ok when idle, Timeout/Stalled after a failed motion). Blocks on nothing.
   Status update(uint32_t nowUs) {
+    const bool stepping = motion.stepDue(nowUs);
     imu.setStationary(motion.isDone());
-    imu.update(nowUs);
+    imu.update(nowUs, !stepping);  // the gyro's configuration check is not the control update's
     // In a busy loop (calls under kBusyLoopUs apart) the IR ranger is not looked at in a call where
     // the planner steps but in the next, so a reading is at most one call late: its ADC conversion
     // and median (~4,000 cycles on AVR) are not the control update's, and the step's call is the
     // longest. (A slower loop reads it in every call, as it comes.)
     const uint32_t sinceLastUs = elapsedUs(nowUs, lastCallUs_);
     lastCallUs_ = nowUs;
-    if (irWaited_ || !motion.stepDue(nowUs) || sinceLastUs >= kBusyLoopUs) {
+    if (irWaited_ || !stepping || sinceLastUs >= kBusyLoopUs) {
       ir.update(nowUs);
       irWaited_ = false;
     } else {

@@ -6,59 +6,17 @@
 #include <stdint.h>
 #include <string.h>
 
-#include <deque>
-
 #include "encoderless/imu/mpu6050.h"
 #include "fakes/fake_i2c_bus.h"
+#include "fakes/fake_mpu6050.h"
 
 using encoderless::Mpu6050;
 using encoderless::Status;
 using encoderless::fakes::FakeI2cBus;
+using encoderless::fakes::FakeMpu;
 using encoderless::fakes::I2cDeviceModel;
 
 namespace {
-
-// Registers that keep what is written (auto-increment), WHO_AM_I, and a FIFO the test fills.
-class FakeMpu : public I2cDeviceModel {
- public:
-  FakeMpu() {
-    memset(regs, 0, sizeof(regs));
-    regs[0x6B] = 0x40;
-    regs[0x75] = 0x68;
-  }
-  void selectRegister(uint8_t reg) override { ptr = reg; }
-  void writeByte(uint8_t v) override {
-    if (ptr == 0x6A && (v & 0x04)) fifo.clear();
-    regs[ptr] = ptr == 0x6A ? uint8_t(v & 0xF0) : v;
-    ptr = uint8_t(ptr + 1);
-  }
-  uint8_t readByte() override {
-    uint8_t v;
-    if (ptr == 0x72) {
-      v = uint8_t(fifo.size() >> 8);
-    } else if (ptr == 0x73) {
-      v = uint8_t(fifo.size());
-    } else if (ptr == 0x74) {
-      v = fifo.empty() ? 0 : fifo.front();
-      if (!fifo.empty()) fifo.pop_front();
-      return v;  // streaming port: the pointer stays
-    } else if (ptr == 0x3A) {
-      v = regs[0x3A];
-      regs[0x3A] = 0;
-    } else {
-      v = regs[ptr];
-    }
-    ptr = uint8_t(ptr + 1);
-    return v;
-  }
-  void pushSample(int16_t raw) {
-    fifo.push_back(uint8_t(uint16_t(raw) >> 8));
-    fifo.push_back(uint8_t(raw));
-  }
-  uint8_t regs[128];
-  uint8_t ptr = 0;
-  std::deque<uint8_t> fifo;
-};
 
 // Counts the largest single transfer.
 struct SizeBus {
@@ -180,7 +138,7 @@ TEST_CASE("a stale INT_STATUS overflow bit from before begin() is cleared while 
   CHECK(imu.counters().fifoResets == 0);
 }
 
-TEST_CASE("the configuration check takes a call that finds the FIFO empty, not one that reads samples") {
+TEST_CASE("the configuration check takes a call in which no sample can come, not one that reads samples or a busy one") {
   FakeI2cBus bus;
   FakeMpu dev;
   bus.attach(0x68, &dev);
@@ -188,19 +146,40 @@ TEST_CASE("the configuration check takes a call that finds the FIFO empty, not o
   REQUIRE(imu.begin(0) == Status::Ok);
   CHECK(imu.update(10000) == Status::Busy);
   CHECK(imu.update(60000) == Status::NoData);  // running: the first check is due 1 s from here
-  uint32_t t = 60000 + 1000000 + 1000;
   auto transfersOf = [&](uint32_t at, Status want) {
     const uint32_t n0 = bus.transfers();
     CHECK(imu.update(at) == want);
     return bus.transfers() - n0;
   };
-  dev.pushSample(131);
-  CHECK(transfersOf(t, Status::Ok) == 2);          // check due, but a sample: count and data only
-  CHECK(transfersOf(t + 100, Status::NoData) == 3);  // empty: count, then the two check reads
-  CHECK(transfersOf(t + 200, Status::NoData) == 1);  // checked: the next is 1 s away
-  // A loop that never finds the FIFO empty checks before its read once the no-data limit overdue.
-  t += 1000000;
-  int checks = 0;
+  // A busy loop (a call every 100 us, every 7th busy with other work), a sample every 5 ms.
+  int checks = 0, reads = 0;
+  uint32_t lastCheck = 0;
+  for (uint32_t t = 60100; t < 2100000; t += 100) {
+    if (t % 5000 == 0) dev.pushSample(131);
+    const bool spare = (t / 100) % 7 != 0;
+    const size_t before = dev.fifo.size();
+    const uint32_t n0 = bus.transfers();
+    imu.update(t, spare);
+    const uint32_t n = bus.transfers() - n0;
+    const bool data = dev.fifo.size() < before;
+    if (data) {
+      ++reads;
+      CHECK(n == 2);  // count and data: never the check's two reads with them
+    } else if (n == 2) {  // the check: two reads, and no count read, where no sample can come
+      ++checks;
+      lastCheck = t;
+      CHECK(spare);
+      CHECK(dev.fifo.empty());
+      CHECK(t >= 60000 + 1000000 * uint32_t(checks));           // not before it is due
+      CHECK(t < 60000 + 1000000 * uint32_t(checks) + 5000 + 100);  // within a sample period
+    }
+  }
+  CHECK(checks == 2);
+  CHECK(reads >= 407);
+  // A loop that never has such a call (one call per sample, each finding it) checks before its
+  // read once the no-data limit overdue.
+  checks = 0;
+  const uint32_t t = lastCheck + 1000000;
   for (uint32_t k = 0; k < 20; ++k) {
     dev.pushSample(131);
     const uint32_t n = transfersOf(t + k * 5000, Status::Ok);
@@ -213,9 +192,7 @@ TEST_CASE("the configuration check takes a call that finds the FIFO empty, not o
   CHECK(checks == 1);
 }
 
-TEST_CASE("a sample found at the first look after the wait still starts a wait for the next") {
-  // The next sample cannot come before a period after the earliest this one could: no count polls
-  // for the rest of that period (before, a read with no empty look before it left no wait at all).
+TEST_CASE("a busy loop looks at the FIFO once per sample, right after it comes (SampleClock)") {
   FakeI2cBus bus;
   FakeMpu dev;
   bus.attach(0x68, &dev);
@@ -223,16 +200,32 @@ TEST_CASE("a sample found at the first look after the wait still starts a wait f
   REQUIRE(imu.begin(0) == Status::Ok);
   CHECK(imu.update(10000) == Status::Busy);
   CHECK(imu.update(60000) == Status::NoData);  // running, FIFO empty
-  auto transfersOf = [&](uint32_t at) {
+  // Samples every 5,040 us (a chip 0.8 % slow), calls every 30 us; after 1 s, count transfers.
+  uint32_t nextSample = 61700, transfers = 0, samples = 0, maxWaitUs = 0;
+  uint32_t pushedAt = 0;
+  for (uint32_t t = 60030; t < 3060000; t += 30) {
+    if (t >= nextSample) {
+      dev.pushSample(131);
+      pushedAt = nextSample;
+      nextSample += 5040;
+    }
+    const bool had = !dev.fifo.empty();
     const uint32_t n0 = bus.transfers();
-    imu.update(at);
-    return bus.transfers() - n0;
-  };
-  dev.pushSample(131);
-  CHECK(transfersOf(61000) == 2);  // the sample; the next comes no sooner than 60000 + 4688
-  dev.pushSample(131);
-  CHECK(transfersOf(66000) == 2);  // found at the first look: the next no sooner than 64688 + 4688
-  for (uint32_t t = 67000; t <= 69000; t += 1000) CHECK(transfersOf(t) == 0);
-  CHECK(transfersOf(70000) == 1);  // the wait is over: a count read (empty)
-  CHECK(imu.counters().samples == 2);
+    imu.update(t);
+    if (t < 1060000) continue;
+    transfers += bus.transfers() - n0;
+    if (had && dev.fifo.empty()) {
+      ++samples;
+      if (t - pushedAt > maxWaitUs) maxWaitUs = t - pushedAt;
+    }
+    CHECK(dev.fifo.size() <= 2);  // never a sample left for the next period
+  }
+  MESSAGE("30 us loop: " << double(transfers) / samples << " transfers per sample, read at most " << maxWaitUs
+                         << " us after it came");
+  // A count read and a data read per sample, and an empty count read now and then (to halve or
+  // check the bounds); polling from an early guess on, the old way, ~3 empty reads per sample here.
+  CHECK(double(transfers) / samples < 2.1);
+  CHECK(samples >= 2000000 / 5040 - 1);
+  // Read within the bounds' width after it came (or one call after an empty look).
+  CHECK(maxWaitUs <= encoderless::SampleClock::kSureUs + encoderless::SampleClock::kFuzzUs + 30);
 }

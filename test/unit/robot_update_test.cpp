@@ -1,17 +1,20 @@
 // Robot::update's order of work on fakes: in a busy loop the IR ranger's reading never shares a
-// call with a control step (it comes one call later); a slow loop reads it as it comes.
+// call with a control step (it comes one call later); a slow loop reads it as it comes; the gyro's
+// once-a-second configuration check never shares a call with a control step.
 #include "doctest_el.h"
 
 #include "encoderless/robot.h"
 #include "fakes/fake_analog.h"
 #include "fakes/fake_clock.h"
 #include "fakes/fake_i2c_bus.h"
+#include "fakes/fake_mpu6050.h"
 #include "fakes/fake_servo.h"
 
 using namespace encoderless;
 using encoderless::fakes::FakeAnalog;
 using encoderless::fakes::FakeClock;
 using encoderless::fakes::FakeI2cBus;
+using encoderless::fakes::FakeMpu;
 using encoderless::fakes::FakeServo;
 
 namespace {
@@ -59,4 +62,37 @@ TEST_CASE("a slow loop reads the IR in every call it is due, steps or not") {
   b.run(10000, 2.0, readings, inSteps, calls);  // every call a control step
   CHECK(readings >= 194);
   CHECK(inSteps == readings);
+}
+
+TEST_CASE("the gyro's configuration check takes a call without a control step") {
+  // Counts reads of SMPLRT_DIV: only the configuration check (and begin()) reads it.
+  struct CountingMpu : FakeMpu {
+    long rateReads = 0;
+    uint8_t readByte() override {
+      if (ptr == 0x19) ++rateReads;
+      return FakeMpu::readByte();
+    }
+  };
+  Bench b;
+  CountingMpu mpu;
+  b.bus.attach(0x68, &mpu);
+  REQUIRE(b.robot.begin(b.now) == Status::Ok);
+  REQUIRE(b.robot.motion.square(20.0f) == Status::Ok);
+  // Calls every 500 us (every 20th a control step), a sample every 5 ms. The check comes due a
+  // second after the last, so once in a step's call it would come due in one every time.
+  long checks = 0, inSteps = 0;
+  for (uint32_t k = 0; k < 20000; ++k) {
+    b.now += 500;
+    if (k % 10 == 3) mpu.pushSample(0);
+    const bool step = b.robot.motion.stepDue(b.now);
+    const long before = mpu.rateReads;
+    b.robot.update(b.now);
+    if (mpu.rateReads != before) {
+      ++checks;
+      if (step) ++inSteps;
+    }
+  }
+  CHECK(b.robot.imu.isReady());
+  CHECK(checks >= 9);  // once a second for 10 s
+  CHECK(inSteps == 0);
 }

@@ -9,6 +9,7 @@
 #include "mpu6050_registers.h"
 #include "rate_block.h"
 #include "rest_calibration.h"
+#include "sample_clock.h"
 #include "yaw_integrator.h"
 #include "zero_rate_update.h"
 

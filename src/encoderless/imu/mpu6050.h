@@ -30,6 +30,9 @@
 // No call blocks on anything but a bounded number of bus transfers: update() makes at most 11
 // (about 140 bytes with the default 128-byte FIFO budget: ~4 ms at 400 kHz, ~14 ms at 100 kHz;
 // lower maxFifoBytesPerUpdate on a slow bus). Typical: 2 transfers, 10 bytes per 50 Hz loop.
+// A busy loop looks at the FIFO count about once per sample, just after it comes (SampleClock
+// learns when from the looks; calls before then touch no bus), so it too makes ~2 transfers per
+// sample; a sample late for its time is looked for at every call until it comes.
 #ifndef ENCODERLESS_IMU_MPU6050_H
 #define ENCODERLESS_IMU_MPU6050_H
 
@@ -44,6 +47,7 @@
 #include "mpu6050_registers.h"
 #include "rate_block.h"
 #include "rest_calibration.h"
+#include "sample_clock.h"
 #include "yaw_integrator.h"
 #include "zero_rate_update.h"
 
@@ -91,6 +95,7 @@ class Mpu6050 {
   static const uint8_t kMaxTransferBytes = 32;
   static const uint8_t kFailuresBeforeReinit = 3;
   static const uint32_t kDeviceResetWaitUs = 100000;  // MotionApps loaders wait 30-100 ms
+  static const uint16_t kLateUs = 100;  // a slow loop looks a call early rather than read this late
 
   /// address: 0x68 (AD0 low) or 0x69 (AD0 high). Touches nothing until begin().
   /// constexpr so that a global driver needs no start-up code (its state is a flash image).
@@ -138,8 +143,11 @@ class Mpu6050 {
   /// Returns Ok (new data used), NoData (FIFO empty), Busy (starting: settling or uploading),
   /// FifoOverflow or DeviceReset (recovered this call, see the header comment), a bus status
   /// (the transfer failed or the driver is backing off), VerifyFailed, or NotStarted.
-  Status update(uint32_t nowUs) {
+  /// spare = false: the caller has other work in this call (Robot: a control step), so the
+  /// once-a-second configuration check waits for another.
+  Status update(uint32_t nowUs, bool spare = true) {
     now_ = nowUs;
+    spare_ = spare;
     const Status s = step();
     if (calPending_) {
       const Status c = cal_.poll(nowUs);  // Busy, Ok, Moved or Timeout (abortCalibration() ends it)
@@ -364,6 +372,7 @@ class Mpu6050 {
     periodS_ = float(ticks) * 125e-6f;
     static_assert(kZuptBlockS == 0.5f, "4000 ticks of 125 us");
     halfSecond_ = uint16_t(4000u / ticks);  // zero-rate update block (kZuptBlockS)
+    clock_.begin(periodUs());
   }
   ENCODERLESS_ALWAYS_INLINE uint32_t periodUs() const { return uint32_t(periodTicks_) * 125u; }
 
@@ -564,7 +573,10 @@ class Mpu6050 {
     return Status::FifoOverflow;
   }
 
-  ENCODERLESS_AVR_NOINLINE void fifoEmptyNow() { emptyAtUs_ = quietUntilUs_ = now_; }
+  ENCODERLESS_AVR_NOINLINE void fifoEmptyNow() {
+    clock_.emptyAt(now_, true);
+    quietUntilUs_ = now_;
+  }
 
   ENCODERLESS_ALWAYS_INLINE Status readCount(uint16_t& count) {
     uint8_t c[2] = {0, 0};
@@ -574,27 +586,38 @@ class Mpu6050 {
   }
 
   ENCODERLESS_ALWAYS_INLINE Status poll() {  // step()'s
-    // No sample can have arrived yet (see below): a busy loop does not pay a bus transfer for nothing.
-    if (!reached(now_, quietUntilUs_)) return Status::NoData;
+    // No sample can have arrived yet (clock_ knows when one comes): a busy loop does not pay a bus
+    // transfer for nothing. The configuration check takes such a call, while the next sample is
+    // at least a quarter period away and the caller has time to spare, so it never shares a call
+    // with a data read or a control step.
+    // A loop whose calls are far apart looks in the last call before that time, not in the first
+    // after it, when waiting would make the read kLateUs later: the next call reads it if not.
+    const uint32_t gap = elapsedUs(now_, lastCallUs_);
+    lastCallUs_ = now_;
+    const uint16_t gap16 = gap > 0xFFFFu ? uint16_t(0xFFFFu) : uint16_t(gap);
+    const uint16_t soon = gap16 < prevGapUs_ ? gap16 : prevGapUs_;  // one long call is not the loop's pace
+    prevGapUs_ = gap16;
+    if (!reached(now_, quietUntilUs_) && !reached(now_ + soon, quietUntilUs_ + kLateUs)) {
+      if (spare_ && checkDue() && elapsedUs(quietUntilUs_, now_) >= (periodUs() >> 2)) {
+        const Status s = checkConfig();
+        if (s != Status::Ok) return s;
+      }
+      return Status::NoData;
+    }
     if (fifoSuspect_) return resetFifo();
     Status s;
-    // The configuration is checked in a call that finds the FIFO empty, not in one that reads
-    // samples: the two together would be the longest call the driver makes, and it may be the
-    // planner's control step's as well. A loop slower than the samples never finds it empty: it
-    // checks before reading once the check is the no-data limit overdue (a fast loop finds the
-    // FIFO empty within a sample period).
-    bool check = cfg_.configCheckMs != 0 && due();
-    if (check && reached(now_, nextUs_ + noDataUs())) {
+    // A loop slower than the samples never has such a call: it checks before reading once the
+    // check is the no-data limit overdue.
+    if (checkDue() && reached(now_, nextUs_ + noDataUs())) {
       s = checkConfig();
       if (s != Status::Ok) return s;
-      check = false;
     }
     uint16_t count = 0;
     s = readCount(count);
     if (s != Status::Ok) return s;
     if (count == 0) {
-      fifoEmptyNow();
-      if (check && (s = checkConfig()) != Status::Ok) return s;
+      clock_.emptyAt(now_, false);  // then look every call until the sample comes
+      quietUntilUs_ = now_;
       return elapsedUs(now_, lastSampleHostUs_) > noDataUs() ? reinit() : Status::NoData;
     }
     s = checkFifo(count);
@@ -607,20 +630,8 @@ class Mpu6050 {
     s = dmp_ ? dmp_(*this, take, &done) : readRaw(take, done);
     if (done > 0) {
       const uint16_t left = uint16_t(available - done);
-      const uint32_t p = periodUs();
-      lastSampleHostUs_ = now_ - uint32_t(left) * p;
-      if (left == 0 && s == Status::Ok) {
-        // The FIFO was empty at emptyAtUs_ and is again: the newest sample came after that, and no
-        // sooner than the quiet window's end (the earliest the sample after the last one read
-        // could come), so the next one comes at least a period after the later of the two (less
-        // 1/16 for the chip's clock tolerance). (With emptyAtUs_ alone a read that found its sample
-        // at its first look, no empty read between, left no wait: a period of count polls, ~28 on
-        // the Uno.) Both are never old (every empty read, drain and reset sets them): no wrap to fear.
-        const uint32_t after = reached(quietUntilUs_, emptyAtUs_) ? quietUntilUs_ : emptyAtUs_;
-        const uint32_t quiet = after + p - (p >> 4);
-        fifoEmptyNow();
-        quietUntilUs_ = quiet;
-      }
+      lastSampleHostUs_ = now_ - uint32_t(left) * periodUs();
+      quietUntilUs_ = clock_.read(now_, done, left == 0 && s == Status::Ok);
     }
     if (s == Status::FifoOverflow) return resetFifo();  // a DMP packet that cannot be one: misaligned
     if (s != Status::Ok) return s;
@@ -631,6 +642,8 @@ class Mpu6050 {
   // samples, the usual case, are 2 bytes, a shift and a bit test where a division is a library call.
   ENCODERLESS_ALWAYS_INLINE uint16_t items(uint16_t n) const { return itemSize_ == 2 ? uint16_t(n >> 1) : uint16_t(n / itemSize_); }
   ENCODERLESS_ALWAYS_INLINE bool wholeItems(uint16_t n) const { return itemSize_ == 2 ? (n & 1u) == 0 : n % itemSize_ == 0; }
+
+  ENCODERLESS_ALWAYS_INLINE bool checkDue() const { return cfg_.configCheckMs != 0 && due(); }
 
   // Ok while the chip keeps the configuration written; else the bus's status or reinit()'s.
   ENCODERLESS_AVR_NOINLINE Status checkConfig() {
@@ -800,12 +813,14 @@ class Mpu6050 {
   uint8_t itemSize_ = 2;
   uint8_t consecutiveFailures_ = 0;
   bool backoff_ = false, needReinit_ = false, fifoSuspect_ = false, fresh_ = true;
-  bool havePrevYaw_ = false, signalResetDone_ = false, verifyRetry_ = false, calPending_ = false;
+  bool havePrevYaw_ = false, signalResetDone_ = false, verifyRetry_ = false, calPending_ = false, spare_ = true;
   uint32_t now_ = 0;
   uint32_t nextUs_ = 0;  // deadline of the state: settle or reset wait, next config check, or back-off end
   uint32_t lastSampleHostUs_ = 0;
-  uint32_t emptyAtUs_ = 0;     // host time the FIFO was last known empty
-  uint32_t quietUntilUs_ = 0;  // no new sample before this (poll() skips the bus)
+  uint32_t quietUntilUs_ = 0;  // no look at the FIFO before this (poll() skips the bus)
+  uint32_t lastCallUs_ = 0;    // the previous poll's time
+  uint16_t prevGapUs_ = 0;     // the gap before it (us, capped)
+  SampleClock clock_;  // when the next sample comes
   float dpsPerCount_ = 1.0f / 65.5f;
   float periodS_ = 0.005f;
   uint16_t periodTicks_ = 40;
