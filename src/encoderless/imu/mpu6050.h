@@ -592,12 +592,13 @@ class Mpu6050 {
     // with a data read or a control step.
     // A loop whose calls are far apart looks in the last call before that time, not in the first
     // after it, when waiting would make the read kLateUs later: the next call reads it if not.
-    const uint32_t gap = elapsedUs(now_, lastCallUs_);
-    lastCallUs_ = now_;
-    const uint16_t gap16 = gap > 0xFFFFu ? uint16_t(0xFFFFu) : uint16_t(gap);
-    const uint16_t soon = gap16 < prevGapUs_ ? gap16 : prevGapUs_;  // one long call is not the loop's pace
-    prevGapUs_ = gap16;
-    if (!reached(now_, quietUntilUs_) && !reached(now_ + soon, quietUntilUs_ + kLateUs)) {
+    // (Gaps in 16 bits: one of 65.5 ms or more may read short, but such a loop finds the look's
+    // time past at every call anyway.)
+    const uint16_t gap = uint16_t(uint16_t(now_) - lastCallUs_);
+    lastCallUs_ = uint16_t(now_);
+    const uint16_t soon = gap < prevGapUs_ ? gap : prevGapUs_;  // one long call is not the loop's pace
+    prevGapUs_ = gap;
+    if (!reached(now_, quietUntilUs_) && (soon <= kLateUs || elapsedUs(quietUntilUs_, now_) > uint16_t(soon - kLateUs))) {
       if (spare_ && checkDue() && elapsedUs(quietUntilUs_, now_) >= (periodUs() >> 2)) {
         const Status s = checkConfig();
         if (s != Status::Ok) return s;
@@ -818,8 +819,8 @@ class Mpu6050 {
   uint32_t nextUs_ = 0;  // deadline of the state: settle or reset wait, next config check, or back-off end
   uint32_t lastSampleHostUs_ = 0;
   uint32_t quietUntilUs_ = 0;  // no look at the FIFO before this (poll() skips the bus)
-  uint32_t lastCallUs_ = 0;    // the previous poll's time
-  uint16_t prevGapUs_ = 0;     // the gap before it (us, capped)
+  uint16_t lastCallUs_ = 0;    // the previous poll's time (low 16 bits)
+  uint16_t prevGapUs_ = 0;     // the gap before it (us)
   SampleClock clock_;  // when the next sample comes
   float dpsPerCount_ = 1.0f / 65.5f;
   float periodS_ = 0.005f;
