@@ -158,3 +158,51 @@ TEST_CASE("SampleClock: a slow loop reads what came, and looks no later than eve
   CHECK(maxBacklog <= 2);
   CHECK(read >= 399 - 1);
 }
+
+TEST_CASE("SampleClock: after a backlog read in parts, the bounds are learnt again, not kept late") {
+  // A busy loop stalls for ~0.33 s (65-67 samples queue); the driver reads at most 64 per call, so
+  // a read leaves 1-3 behind and the next call reads them. The samples after are read as before.
+  for (uint32_t stallUs = 320000; stallUs <= 334000; stallUs += 1000) {
+    SampleClock c;
+    Lcg rng(5 + stallUs);
+    const double t0 = 2300.0, period = 5000.0;
+    long read = 0, lateAfter = 0;
+    double now = 0, maxLate = 0;
+    c.begin(5000);
+    c.emptyAt(0, true);
+    uint32_t look = 0;
+    bool stalled = false;
+    while (now < 6e6) {
+      if (!stalled && now >= 3e6) {
+        now += stallUs;
+        stalled = true;
+      }
+      const uint32_t nowUs = uint32_t(now);
+      if (!reached(nowUs, look)) {
+        now += 20 + 40 * rng.next();
+        continue;
+      }
+      const double at = now + 40 + 12 * rng.next();
+      long n = 0;
+      while (t0 + period * double(read + n) <= at) ++n;
+      if (n == 0) {
+        c.emptyAt(nowUs, false);
+        look = nowUs;
+        now += 200;
+        continue;
+      }
+      const long take = n > 64 ? 64 : n;
+      const double late = at - (t0 + period * double(read + take - 1));  // the newest taken
+      if (stalled && take == n && now > 3.4e6) {
+        if (late > maxLate) maxLate = late;
+        ++lateAfter;
+      }
+      read += take;
+      look = c.read(nowUs, uint16_t(take), take == n);
+      now += 400;
+    }
+    CAPTURE(stallUs);
+    CHECK(lateAfter > 400);
+    CHECK(maxLate <= 200 + 52 + 1);
+  }
+}

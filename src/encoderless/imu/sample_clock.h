@@ -61,6 +61,7 @@ class SampleClock {
   /// one comes), or the FIFO was just reset (restart: nothing known of the phase).
   ENCODERLESS_CLOCK_OUT_OF_LINE void emptyAt(uint32_t nowUs, bool restart) {
     sinceEmpty_ = 0;
+    stale_ = false;
     lowerUs_ = nowUs;
     const uint32_t d = nowUs - baseUs_;
     if (restart || d >= kMaxPeriodUs || uint16_t(d << 1) >= hi_) {  // not there at its latest: wrong
@@ -83,8 +84,12 @@ class SampleClock {
       if (!drained) return nowUs;
       return lowerUs_ += periodUs_ - (periodUs_ >> 4);
     }
-    if (!drained || n > 2 || d >= kMaxPeriodUs) {
-      // A backlog or a late call: start again from this look.
+    if (!drained || stale_ || n > 2 || d >= kMaxPeriodUs) {
+      // A backlog or a late call: start again from this look, which after a drain bounds the next
+      // sample (it comes after the look, within a period of the newest read, which came by it). Not
+      // so while samples are left: the next of them came before the look, so the next read starts
+      // again too.
+      stale_ = !drained;
       forget();
       rebase(nowUs);
       return nowUs;
@@ -204,6 +209,7 @@ class SampleClock {
   uint16_t span_ = 0;                          // samples since the anchor
   uint8_t sinceEmpty_ = 0;                     // samples read since the last empty look
   bool anchored_ = false;
+  bool stale_ = false;  // samples were left in the FIFO at the last read: the bounds are not theirs
 };
 
 }  // namespace encoderless
