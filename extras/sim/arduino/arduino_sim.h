@@ -47,7 +47,13 @@ struct Costs {
   // Servo::writeMicroseconds and micros timed from entry to return (--profile-symbol).
   // `extras/sim/arduino/measure-compute` measures every one of them again (the AVR code gets
   // faster; update the figures below with what it prints).
-  // Measured on the library of commit 159d86a (Mega, SelfCalibrate, seed 1, medians); at fc21a03
+  // Measured on the library of commit c2f5439 (Mega, SelfCalibrate, seed 1, medians). Since the
+  // driver's SampleClock (890dde1) a sample's update reads the count and the FIFO in one call and
+  // an empty count read is rare (239 of 6,149 reads): the register-read figure is such a count-only
+  // update (78.8 us), the FIFO figure a data update (198.3 us) less two of them (measure-compute
+  // still takes the most common bus time for a count read, now the data update's two transfers, so
+  // its read and FIFO lines misread: these two are from its timeline.txt). At 159d86a the
+  // poll, read, FIFO, step, command and side figures were 11, 71, 42, 375, 685, 45 us; at fc21a03
   // the FIFO, step, command and side figures were 112, 391, 412, 51 µs (the FIFO read's yaw work
   // is one multiply now; the staircase's steps do their window arithmetic at the command); on 528e9ed
   // the read, FIFO, IR, step, command and side figures were 74, 106, 146, 416, 386, 52 µs, at
@@ -59,11 +65,11 @@ struct Costs {
   bool compute = computeModelDefault();
   /// Per Wire.requestFrom(): the driver's work around a register read (an Mpu6050::update()
   /// that reads the FIFO count and finds no data, less its I2C bus time).
-  uint32_t computeI2cReadUs = 71;
+  uint32_t computeI2cReadUs = 79;
   /// On top, per Wire.requestFrom() of kFifoRegister (a FIFO data read): the yaw integration and
   /// zero-rate work of the samples it brings (an Mpu6050::update() that reads the count and one
   /// transfer of samples, less its bus time and two computeI2cReadUs).
-  uint32_t computeFifoReadUs = 42;
+  uint32_t computeFifoReadUs = 41;
   /// The register a FIFO data read starts at (the MPU6050's FIFO_R_W): the one register the
   /// compute model knows, since a FIFO read brings work no other read does.
   static constexpr uint8_t kFifoRegister = 0x74;
@@ -77,22 +83,22 @@ struct Costs {
   /// 30, its 5 ms control steps hardly drift against the gyro's samples and the servos' frames,
   /// and the relay tuner falls into oscillations locked to the frames (Tu 0.120 s, Ku up to 30 %
   /// high on a third of the seeds).
-  uint32_t computePollUs = 11;
+  uint32_t computePollUs = 14;
   /// Before the first servo command of a step (a ServoPin write, sent or skipped as a repeat:
   /// Servo::writeMicroseconds or Servo::repeatMicroseconds, not right after another one) while a
   /// control loop runs, i.e. the previous step's commands are at most controlLoopGapUs old: the
   /// control law, mixing and servo map after the sensor reads (end of the last Mpu6050::update()
   /// or SharpIr::update() to the first servo write, in steps that write both servos).
-  uint32_t computeControlStepUs = 375;
+  uint32_t computeControlStepUs = 372;
   /// The same for a command after a pause (no commands for more than controlLoopGapUs: an
   /// open-loop pulse step, a stop): the dead-zone step B's pulse steps.
-  uint32_t computeCommandUs = 685;
+  uint32_t computeCommandUs = 686;
   /// A closed loop commands every control period (SelfCalibration 5 ms, the planner 10 ms); the
   /// open-loop sweeps change a pulse every 60 ms or more.
   uint32_t controlLoopGapUs = 25000;
   /// Before each further servo command of the same step: the other side's mixing and servo map
   /// (start-to-start spacing of the writes of a step that writes both, minus one write call).
-  uint32_t computeServoSideUs = 45;
+  uint32_t computeServoSideUs = 46;
   /// Each Servo::writeMicroseconds() call itself (the project's AVR Servo library: ~50 cycles
   /// since its microseconds-to-ticks conversion is a multiply; 680 with the 32-bit divide). A
   /// repeat costs nothing of it: ServoPin does not call the library.
