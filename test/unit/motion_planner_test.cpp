@@ -482,3 +482,103 @@ TEST_CASE("the measured yaw rate is the first-order low-pass r + (dYaw - r dt) /
     }
   }
 }
+
+TEST_CASE("the next segment is made in the step that ends the last one and starts, the same, at the next step") {
+  // Two rigs drive the same queue; in one, every step that ends a segment is followed by
+  // setConfig(config()), which drops what that step made, so the next segment is made at its own
+  // first step instead, as it was before. The commands must agree to the bit.
+  Rig a, b;
+  for (Rig* r : {&a, &b}) {
+    REQUIRE(r->planner.square(10.0f, 5.0f) == Status::Ok);
+    REQUIRE(r->planner.arc(8.0f, 45.0f, 4.0f) == Status::Ok);
+    REQUIRE(r->planner.drive(3.0f, 10.0f, 1.0f) == Status::Ok);
+  }
+  int gaps = 0;
+  bool inGap = false;
+  uint8_t queuedBefore = b.planner.queued();
+  float distanceBefore = 0.0f;
+  Status sa = Status::Busy, sb = Status::Busy;
+  for (int i = 0; i < 20000 && (sa == Status::Busy || sb == Status::Busy); ++i) {
+    for (Rig* r : {&a, &b}) {
+      r->robot.step(0.005);
+      r->now += 5000;
+    }
+    sa = a.planner.update(a.now, float(a.robot.yawDeg));
+    sb = b.planner.update(b.now, float(b.robot.yawDeg));
+    REQUIRE(sa == sb);
+    REQUIRE(floatBits(a.robot.cmdSpeed) == floatBits(b.robot.cmdSpeed));
+    REQUIRE(floatBits(a.robot.cmdYaw) == floatBits(b.robot.cmdYaw));
+    REQUIRE(a.planner.queued() == b.planner.queued());
+    if (b.planner.currentSegment() == SegmentKind::None && !b.planner.isDone()) {
+      // Between the two steps the planner shows what it did before: the next segment still
+      // queued, the ended one's distance.
+      if (!inGap) ++gaps;
+      inGap = true;
+      CHECK(b.planner.queued() == queuedBefore);
+      CHECK(b.planner.segmentDistanceCm() >= distanceBefore);
+      b.planner.setConfig(b.planner.config());
+    } else {
+      inGap = false;
+    }
+    queuedBefore = b.planner.queued();
+    distanceBefore = b.planner.segmentDistanceCm();
+  }
+  CHECK(sa == Status::Ok);
+  CHECK(gaps == 10);  // before the first step, and the ends of the 9 segments with a next one
+  CHECK(a.robot.x == b.robot.x);
+  CHECK(a.robot.yawDeg == b.robot.yawDeg);
+
+  // A config set between the two steps times the next segment: a slow turn after a pause times
+  // out on the new timeout factor (1: 90 deg at half the toy's 120 deg/s, a second to settle, the
+  // 3 s margin), not the old one (2).
+  Rig r;
+  r.robot.yawGain = 0.05f;
+  REQUIRE(r.planner.pause(0.05f) == Status::Ok);
+  REQUIRE(r.planner.turn(90.0f) == Status::Ok);
+  uint32_t turnStart = 0;
+  Status s = Status::Busy;
+  for (int i = 0; i < 20000 && s == Status::Busy; ++i) {
+    r.robot.step(0.005);
+    r.now += 5000;
+    s = r.planner.update(r.now, float(r.robot.yawDeg));
+    if (r.planner.currentSegment() == SegmentKind::None && turnStart == 0) {
+      PlannerConfig c = r.planner.config();
+      c.timeoutFactor = 1.0f;
+      r.planner.setConfig(c);
+    }
+    if (r.planner.currentSegment() == SegmentKind::Turn && turnStart == 0) turnStart = r.now;
+  }
+  CHECK(s == Status::Timeout);
+  REQUIRE(turnStart != 0);
+  CHECK(elapsedS(r.now, turnStart) == doctest::Approx(1.0f * (90.0f / 60.0f + 1.0f) + 3.0f).epsilon(0.02));
+
+  // A command given while idle is made when it is given; motors with a new yaw limit before its
+  // first step make it again: a slow turn times out on the new limit (60 deg/s: 2 x (90 / 30 + 1)
+  // + 3 s), not on the one at the command (120 deg/s: 8 s).
+  Rig m;
+  m.robot.yawGain = 0.05f;
+  REQUIRE(m.planner.turn(90.0f) == Status::Ok);
+  m.robot.maxYawDps = 60.0f;
+  const uint32_t t0 = m.now;
+  CHECK(m.run(60) == Status::Timeout);
+  CHECK(elapsedS(m.now, t0) == doctest::Approx(2.0f * (90.0f / 30.0f + 1.0f) + 3.0f).epsilon(0.02));
+
+  // stop() between the two steps: nothing starts.
+  Rig q;
+  REQUIRE(q.planner.pause(0.05f) == Status::Ok);
+  REQUIRE(q.planner.straight(10.0f) == Status::Ok);
+  for (int i = 0; i < 100 && q.planner.currentSegment() != SegmentKind::Pause; ++i) {
+    q.now += 5000;
+    q.planner.update(q.now, 0.0f);
+  }
+  for (int i = 0; i < 100 && q.planner.currentSegment() != SegmentKind::None; ++i) {
+    q.now += 5000;
+    q.planner.update(q.now, 0.0f);
+  }
+  REQUIRE(q.planner.queued() == 1);
+  q.planner.stop();
+  q.now += 5000;
+  CHECK(q.planner.update(q.now, 0.0f) == Status::Ok);
+  CHECK(q.planner.currentSegment() == SegmentKind::None);
+  CHECK(q.robot.cmdSpeed == 0.0f);
+}

@@ -81,6 +81,7 @@ class MotionPlanner {
   /// a negative (or NaN) controlPeriodS a control step at every update.
   void setConfig(const PlannerConfig& c) {
     cfg_ = c;
+    st_.prepared = false;  // a next segment made from the old config is made again
     if (!(cfg_.accelCmS2 > 0.0f)) cfg_.accelCmS2 = 1e6f;
     accelS2PerCm_ = 1.0f / cfg_.accelCmS2;
     if (!(cfg_.rateFilterS > 0.0f)) cfg_.rateFilterS = 0.0f;
@@ -132,6 +133,7 @@ class MotionPlanner {
     if (st_.running) st_.targetDeg = st_.currentTarget;
     count_ = 0;
     st_.running = false;
+    st_.prepared = false;
     st_.carry = false;
     st_.status = Status::Ok;
     halt();
@@ -205,6 +207,8 @@ class MotionPlanner {
     e.seg.speedCmS = v;
     e.seg.headingDeltaDeg = deg;
     e.left = n;
+    // A command given while nothing runs is made here, outside the control steps (see prepare()).
+    if (!st_.running && !st_.prepared && st_.begun) prepare();
     return Status::Ok;
   }
 
@@ -291,22 +295,43 @@ class MotionPlanner {
     return Status::Busy;
   }
 
+  // The next segment starts at this step: made now unless the last one's end made it already.
   ENCODERLESS_PLANNER_NOCLONE bool startNext(uint32_t nowUs) {
-    Segment s;
-    if (!peek(s)) return false;
+    // (New motor maps since: a new PID limit and turn timeout. The other inputs reset prepared.)
+    if ((!st_.prepared || floatBits(motors_.maxYawRateDps()) != floatBits(st_.preparedYawDps)) && !prepare())
+      return false;
+    st_.prepared = false;
     Entry& e = q_[head_];
     if (--e.left == 0) {
       head_ = slot(1);
       --count_;
     }
     // Rolling on from a distance segment: what was driven past its end belongs to this one.
-    st_.doneCm = st_.carry ? st_.doneCm - absOf(st_.seg.distanceCm) : 0.0f;
+    st_.doneCm = st_.carry ? st_.doneCm - st_.carryCm : 0.0f;
     st_.carry = false;
-    st_.seg = s;
     st_.running = true;
     st_.status = Status::Busy;
     st_.segStartUs = nowUs;
     st_.holdS = 0.0f;
+    if (st_.seg.kind == SegmentKind::Pause) halt();
+    return true;
+  }
+
+  // What a segment's steps need that does not change while it runs: its heading target and rate,
+  // ramp-out term, PID limit and timeout (two divisions, ~2,300 cycles on AVR). finish() does it
+  // when a segment ends with another queued, in that step (which sends no command), and push()
+  // for a command given while idle, not the segment's first step, which attaches the servos and
+  // starts the ramp: the slowest step. It depends on no time, only on the segment, the heading
+  // target, the config and the motors' yaw limit: stop(), begin() and setConfig() drop it, and
+  // startNext() makes it again if the limit changed. What is shown while idle (the queue, the
+  // distance, the heading target) changes only at startNext(). (Called from three places: out
+  // of line.)
+  // The oldest command's next segment into st_.seg; false when there is none.
+  __attribute__((noinline)) ENCODERLESS_PLANNER_NOCLONE bool prepare() {
+    Segment s;
+    if (!peek(s)) return false;
+    st_.prepared = true;
+    st_.seg = s;
     const SegmentKind k = s.kind;
     // A turn aims at its end from the start; a path's target moves along it from targetDeg.
     st_.currentTarget = st_.targetDeg + (k == SegmentKind::Turn ? s.headingDeltaDeg : 0.0f);
@@ -319,12 +344,12 @@ class MotionPlanner {
     // The heading PID's output limit: the configured turn-rate limit if set and below what the
     // motors give, else theirs.
     const float m = motors_.maxYawRateDps();
+    st_.preparedYawDps = m;
     const float lim = cfg_.turnRateLimitDps;
     const float limit = floatBits(lim) > 0 && orderedLess(lim, m) ? lim : m;
     pid_.reset();
     pid_.setOutputLimit(limit);
     float limitS = s.durationS;  // Drive (0: until stop()), Pause
-    if (k == SegmentKind::Pause) halt();
     if (k != SegmentKind::Drive && k != SegmentKind::Pause) {
       // Timeout = factor x the time the segment should take + a margin. A turn's own part is at
       // half the rate limit plus a second to settle; an arc's turning counts the same way. (The
@@ -403,8 +428,10 @@ class MotionPlanner {
     // Keep rolling into a following distance segment the same way round; otherwise stop.
     st_.carry = more && isPath(st_.seg.kind) && isPath(next.kind) &&
                 backward(st_.seg.distanceCm) == backward(next.distanceCm);
+    st_.carryCm = absOf(st_.seg.distanceCm);  // (used only when carrying)
     if (!st_.carry) halt();
     st_.status = more ? Status::Busy : Status::Ok;
+    if (more) prepare();
     return st_.status;
   }
 
@@ -427,6 +454,9 @@ class MotionPlanner {
     float doneCm, speedCmS, lastSpeedCmS;                        // cm, cm/s
     Status status;
     bool running, begun, lastSaturated, carry, holdSettle;
+    bool prepared;  // seg and what prepare() makes of it are the next segment's, not yet started
+    float carryCm;  // the ended distance segment's length, when the next one carries on from it
+    float preparedYawDps;  // the motors' yaw limit prepare() used
     float halfSpeedSq;  // (the segment's speed)^2 / 2, for the ramp out, cm^2/s^2
     float cacheSpeedCmS, cacheCommandRadS;  // the speed model's command for that speed (0 -> 0)
   };
