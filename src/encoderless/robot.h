@@ -67,6 +67,10 @@ class Robot {
     // longest. (A slower loop reads it in every call, as it comes.)
     const uint32_t sinceLastUs = elapsedUs(nowUs, lastCallUs_);
     lastCallUs_ = nowUs;
+    // Likewise the planner's bookkeeping of its last step (the wheels' speed by the model, up to
+    // ~1,800 cycles) is done in the call after the one that read the IR late, if no step is due:
+    // otherwise the next step does it first.
+    if (!stepping && !irWaited_) motion.settle();
     if (irWaited_ || !stepping || sinceLastUs >= kBusyLoopUs) {
       ir.update(nowUs);
       irWaited_ = false;

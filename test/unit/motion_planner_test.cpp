@@ -582,3 +582,47 @@ TEST_CASE("the next segment is made in the step that ends the last one and start
   CHECK(q.planner.currentSegment() == SegmentKind::None);
   CHECK(q.robot.cmdSpeed == 0.0f);
 }
+
+TEST_CASE("settle() between the steps changes nothing: the same commands, distances and commanded speeds") {
+  // The wheels' speed by the model (what the next step integrates) is made by settle() when a
+  // caller has a spare call, else first thing in the next step. A model whose points the ramps
+  // and the arc's wheels straddle, so the lookups of both wheels run.
+  Rig a, b;
+  SpeedModel m;
+  REQUIRE(m.addPoint(false, 0.2f, 1.7f) == Status::Ok);
+  REQUIRE(m.addPoint(false, 0.45f, 4.2f) == Status::Ok);
+  REQUIRE(m.addPoint(false, 0.9f, 8.9f) == Status::Ok);
+  REQUIRE(m.addPoint(true, 0.3f, 2.6f) == Status::Ok);
+  REQUIRE(m.addPoint(true, 0.8f, 7.6f) == Status::Ok);
+  int settled = 0;
+  for (Rig* r : {&a, &b}) {
+    r->planner.setSpeedModel(m);
+    REQUIRE(r->planner.square(12.0f, 4.0f) == Status::Ok);
+    REQUIRE(r->planner.arc(15.0f, -60.0f, 6.0f) == Status::Ok);
+    REQUIRE(r->planner.straight(-8.0f, 3.0f) == Status::Ok);
+  }
+  Status sa = Status::Busy, sb = Status::Busy;
+  for (int i = 0; i < 40000 && (sa == Status::Busy || sb == Status::Busy); ++i) {
+    for (Rig* r : {&a, &b}) {
+      r->robot.step(0.0025);
+      r->now += 2500;
+    }
+    sa = a.planner.update(a.now, float(a.robot.yawDeg));
+    sb = b.planner.update(b.now, float(b.robot.yawDeg));
+    REQUIRE(sa == sb);
+    REQUIRE(floatBits(a.robot.cmdSpeed) == floatBits(b.robot.cmdSpeed));
+    REQUIRE(floatBits(a.robot.cmdYaw) == floatBits(b.robot.cmdYaw));
+    REQUIRE(floatBits(a.planner.segmentDistanceCm()) == floatBits(b.planner.segmentDistanceCm()));
+    // the commanded speed reads the same, made or not
+    REQUIRE(floatBits(a.planner.commandedSpeedCmS()) == floatBits(b.planner.commandedSpeedCmS()));
+    if (!b.planner.stepDue(b.now + 2500)) {
+      b.planner.settle();
+      ++settled;
+    }
+    REQUIRE(floatBits(a.planner.commandedSpeedCmS()) == floatBits(b.planner.commandedSpeedCmS()));
+  }
+  CHECK(sa == Status::Ok);
+  CHECK(settled > 1000);
+  CHECK(a.robot.x == b.robot.x);
+  CHECK(a.robot.pathCm > 50.0);  // it drove (the toy rolls 9 cm per rad, not as this model says)
+}

@@ -64,6 +64,7 @@ class MotionPlanner {
   constexpr explicit MotionPlanner(Motors& motors) : st_(), motors_(motors), q_() {}
 
   void setSpeedModel(const SpeedModel& m) {
+    settle();  // the last step's speed by the model it ran with
     speed_ = m;
     st_.cacheSpeedCmS = st_.cacheCommandRadS = 0.0f;  // 0 -> 0 holds for every model
   }
@@ -71,6 +72,7 @@ class MotionPlanner {
   /// The model to fill in place (e.g. loadSpeedModel() from a calibration) where a copy would not
   /// fit the stack; nothing may step the planner until it is filled.
   SpeedModel& speedModelToFill() {
+    settle();
     st_.cacheSpeedCmS = st_.cacheCommandRadS = 0.0f;
     return speed_;
   }
@@ -174,7 +176,15 @@ class MotionPlanner {
   /// Measured yaw rate (deg/s, low-passed).
   float yawRateDps() const { return st_.rateDps; }
   /// Commanded robot speed (cm/s, signed) in the last update.
-  float commandedSpeedCmS() const { return st_.lastSpeedCmS; }
+  float commandedSpeedCmS() const { return st_.wheelsPending ? wheelsSpeedCmS() : st_.lastSpeedCmS; }
+  /// Finish the last control step's bookkeeping: the speed the model gives for what the wheels
+  /// were sent (the next step integrates it into the distance; up to three model lookups,
+  /// ~1,800 cycles on AVR, when the two wheels lie on different segments of the model). The next
+  /// step does it first if nothing did before, so calling it is optional: a caller with spare
+  /// calls between the steps (Robot::update() in a busy loop) takes it out of the step's call.
+  void settle() {
+    if (st_.wheelsPending) settleNow();  // (a flag test inline: the calls between steps are many)
+  }
 
  private:
   // A queued square: made into straight, turn, straight, ... as it runs (never a running kind).
@@ -238,6 +248,7 @@ class MotionPlanner {
       const float dYaw = yawDeg - st_.lastYaw;
       st_.rateDps = (st_.rateDps * cfg_.rateFilterS + dYaw) / (cfg_.rateFilterS + dtS);
       // What the wheels were given since the last update moved the robot (ramps included).
+      settle();
       st_.doneCm += absOf(st_.lastSpeedCmS) * dtS;
     }
     st_.lastUs = nowUs;
@@ -399,16 +410,30 @@ class MotionPlanner {
     st_.lastSaturated = m.yawSaturated;
     st_.speedCmS = signedSpeedCmS;
     // The left wheel rolls forward for a negative contribution (mixer: left = y - c, right = y + c).
-    // Where both wheels are on one segment of the model the mean of their speeds is the speed at
-    // their mean command, the forward part the mixer kept, and that is the speed asked for unless
-    // the mixer cut it: no lookup at all on a straight or a gentle arc.
-    const float l = -m.leftRadS, r = m.rightRadS;
+    st_.wheelL = -m.leftRadS;
+    st_.wheelR = m.rightRadS;
+    st_.wheelF = m.forwardRadS;
+    st_.wheelScaled = m.speedScaled;
+    st_.wheelsPending = true;  // see settle()
+  }
+
+  __attribute__((noinline)) ENCODERLESS_PLANNER_NOCLONE void settleNow() {
+    st_.lastSpeedCmS = wheelsSpeedCmS();
+    st_.wheelsPending = false;
+  }
+
+  // The robot's speed for what the last step sent (st_.speedCmS asked; the wheels' commands).
+  // Where both wheels are on one segment of the model the mean of their speeds is the speed at
+  // their mean command, the forward part the mixer kept, and that is the speed asked for unless
+  // the mixer cut it: no lookup at all on a straight or a gentle arc.
+  ENCODERLESS_PLANNER_NOCLONE float wheelsSpeedCmS() const {
+    const float l = st_.wheelL, r = st_.wheelR;
     float s = 0.0f;
-    if (magnitudeBits(signedSpeedCmS) != 0) {
+    if (magnitudeBits(st_.speedCmS) != 0) {
       if (!speed_.sameSegment(l, r)) s = 0.5f * (speed_.speedCmS(l) + speed_.speedCmS(r));
-      else s = m.speedScaled ? speed_.speedCmS(m.forwardRadS) : signedSpeedCmS;
+      else s = st_.wheelScaled ? speed_.speedCmS(st_.wheelF) : st_.speedCmS;
     }
-    st_.lastSpeedCmS = s;
+    return s;
   }
 
   // Motors off, nothing rolling.
@@ -416,6 +441,7 @@ class MotionPlanner {
     motors_.stop();
     st_.speedCmS = 0.0f;
     st_.lastSpeedCmS = 0.0f;
+    st_.wheelsPending = false;
   }
 
   ENCODERLESS_PLANNER_NOCLONE Status finish() {
@@ -457,6 +483,8 @@ class MotionPlanner {
     bool prepared;  // seg and what prepare() makes of it are the next segment's, not yet started
     float carryCm;  // the ended distance segment's length, when the next one carries on from it
     float preparedYawDps;  // the motors' yaw limit prepare() used
+    float wheelL, wheelR, wheelF;  // the last step's wheel commands (rad/s; left as it rolls) and forward part
+    bool wheelScaled, wheelsPending;  // the mixer cut the forward part; lastSpeedCmS not made yet
     float halfSpeedSq;  // (the segment's speed)^2 / 2, for the ramp out, cm^2/s^2
     float cacheSpeedCmS, cacheCommandRadS;  // the speed model's command for that speed (0 -> 0)
   };
