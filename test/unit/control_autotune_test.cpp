@@ -187,6 +187,29 @@ TEST_CASE("a first trial that does not oscillate ends in NoOscillation with zero
   CHECK(isFiniteF(r.gains.ki));
 }
 
+TEST_CASE("sustainRatio 0 judges a trial by its crossings alone (the thesis's rule); the default also wants no decay") {
+  // A heading that oscillates about the trial's target with peaks shrinking by 0.8 per 0.2 s cycle:
+  // after 2 s they are still ~2 deg, past the 1 deg noise band at every half-cycle.
+  for (const float ratio : {0.9f, 0.0f}) {
+    UltimateGainSearchConfig c = searchConfig();
+    c.sustainRatio = ratio;
+    UltimateGainSearch s(c);
+    REQUIRE(int(s.begin(0, 0.0f)) == int(Status::Busy));
+    const float target = s.targetDeg();
+    for (uint32_t t = 0; t <= 2300000u && !s.isDone() && s.trials() == 1; t += 10000u) {
+      const double ts = t * 1e-6;
+      s.update(t, float(target - 20.0 * pow(0.8, ts / 0.2) * cos(2.0 * M_PI * ts / 0.2)));
+    }
+    CAPTURE(ratio);
+    if (ratio > 0.0f) {
+      CHECK(int(s.status()) == int(Status::NoOscillation));  // decaying: not sustained
+    } else {
+      CHECK(int(s.status()) == int(Status::Busy));  // sustained: the next, lower gain is tried
+      CHECK(s.trials() == 2);
+    }
+  }
+}
+
 TEST_CASE("the search is bounded: trials, time, heading excursion") {
   {
     UltimateGainSearchConfig c = searchConfig();

@@ -844,6 +844,10 @@ class SelfCalibration {
       UltimateGainSearchConfig c;
       c.maxRateDps = robot_.motors.maxYawRateDps();
       c.refineSteps = 0;  // the thesis stops at the first gain that does not oscillate
+      // ... and judged a trial by its crossings past the noise band alone: at the start gain the
+      // loop is a limit cycle whose peaks jitter (1.8-2.9 deg over 20 half-cycles), which the decay
+      // test can read as decay.
+      c.sustainRatio = 0.0f;
       search_ = UltimateGainSearch(c);
       search_.begin(now_, yaw());
       return;

@@ -31,6 +31,7 @@ struct UltimateGainSearchConfig {
   float noiseBandDeg = 1.0f;    ///< a zero crossing needs the error to go past +-this
   uint8_t minHalfCycles = 5;    ///< completed half-cycles a sustained trial needs (after the first cycle)
   float sustainRatio = 0.9f;    ///< over the last (up to) 4 cycles peaks may shrink by at most this per cycle
+                                ///< (0: no decay test, a trial judged by its crossings alone, as the thesis did)
   uint8_t refineSteps = 2;      ///< bisections of [non-oscillating, oscillating] gain (0 = thesis)
   uint8_t maxTrials = 14;       ///< bound on trials, refinements included
   float maxErrorDeg = 120.0f;   ///< abort (OutOfRange) if the heading error grows past this
