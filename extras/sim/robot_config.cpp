@@ -289,6 +289,7 @@ const std::map<std::string, Handler>& handlers() {
       {"gyro.noise_density_dps_per_sqrt_hz", [](const Line& l, RobotConfig& c) { c.gyro.noiseDensityDpsPerSqrtHz = one(l, 0, 10); }},
       {"gyro.sensitivity_error", [](const Line& l, RobotConfig& c) { c.gyro.sensitivityError = one(l, -0.5, 0.5); }},
       {"gyro.clock_error", [](const Line& l, RobotConfig& c) { c.gyro.clockError = one(l, -0.1, 0.1); }},
+      {"gyro.random_phase", [](const Line& l, RobotConfig& c) { c.gyro.randomPhase = flag(l); }},
       {"gyro.accel_noise_g", [](const Line& l, RobotConfig& c) { c.gyro.accelNoiseG = one(l, 0, 1); }},
       {"gyro.dmp_transient", [](const Line& l, RobotConfig& c) { c.gyro.dmpTransient = flag(l); }},
       {"gyro.dmp_initial_error_dps", [](const Line& l, RobotConfig& c) { c.gyro.dmpInitialErrorDps = one(l, -100, 100); }},

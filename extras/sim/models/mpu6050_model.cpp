@@ -136,6 +136,18 @@ void Mpu6050Model::advanceUs(uint32_t dtUs) {
   }
 }
 
+// With Mpu6050Params::randomPhase: the chip's clock runs free of the host's, so where its sample
+// period starts (after a wake or a new divider) is arbitrary, not on the simulator's grid. On the
+// grid every run on every seed sees the same phase between the gyro's samples, the control steps
+// and the servo frames.
+void Mpu6050Model::randomSamplePhase() {
+  if (!p_.randomPhase) return;
+  const double u = std::uniform_real_distribution<double>(0.0, 1.0 + regs_[kSmplrtDiv])(rng_);
+  tickCount_ = uint32_t(u);
+  const double tickUs = 1e6 / (gyroRateHz() * clockFactor());
+  tickAccUs_ = (u - double(tickCount_)) * tickUs;
+}
+
 void Mpu6050Model::dlpfChanged() {
   const uint8_t cfg = regs_[kConfig] & 0x07;
   const double rate = gyroRateHz();
@@ -340,9 +352,14 @@ void Mpu6050Model::writeRegister(uint8_t r, uint8_t v) {
       if (wasAsleep && !asleep()) {
         wakeUs_ = nowUs_;
         filterPrimed_ = false;
+        randomSamplePhase();
       }
       return;
     }
+    case kSmplrtDiv:
+      regs_[r] = v;
+      randomSamplePhase();
+      return;
     case kUserCtrl: {
       if (v & 0x04) fifo_.clear();
       if (v & 0x08) resetDmp();

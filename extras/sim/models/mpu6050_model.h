@@ -68,6 +68,9 @@ struct Mpu6050Params {
   // error when CLKSEL = 0 selects the internal oscillator (assumption: a few percent, hence PLL).
   double clockError = 0.0;
   double internalOscError = 0.02;
+  // Start the sample period at a random phase at each wake and divider write (the chip's clock is
+  // free of the host's); off: on the simulator's time grid, the same phase on every seed.
+  bool randomPhase = false;
   // Gyro start-up after wake from sleep: an extra offset that decays (datasheet: ZRO settles to
   // +-1 deg/s within 30 ms).
   double wakeOffsetDps = 3.0;
@@ -140,6 +143,7 @@ class Mpu6050Model : public encoderless::fakes::I2cDeviceModel {
   void powerOnReset();
   void writeRegister(uint8_t r, uint8_t v);
   void dlpfChanged();
+  void randomSamplePhase();
   void internalTick(double tickS);
   void takeSample();
   void pushFifo(uint8_t b);

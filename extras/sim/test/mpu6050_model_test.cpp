@@ -100,6 +100,48 @@ TEST_CASE("sample rate follows SMPLRT_DIV and the DLPF's gyro rate") {
   CHECK(c.model.samples() - before <= 161);
 }
 
+TEST_CASE("randomPhase: the sample period starts at a seed's own phase after a wake, then stays periodic") {
+  // The chip's clock runs free of the host's: on the host's grid every seed samples in step with
+  // everything else the simulator times (the servo frames, the control steps, the world step).
+  double firstMin = 1e9, firstMax = -1e9;
+  for (uint32_t seed = 1; seed <= 16; ++seed) {
+    Mpu6050Params p;
+    p.seed = seed;
+    p.randomPhase = true;
+    Chip c(p);
+    c.rawSetup();
+    double t = 0, first = -1, second = -1;
+    while (second < 0 && t < 20000) {
+      c.model.advanceUs(50);
+      t += 50;
+      if (first < 0 && c.model.samples() == 1) first = t;
+      if (c.model.samples() == 2) second = t;
+    }
+    REQUIRE(first > 0);
+    CHECK(first <= 5050);                         // within one period of the wake
+    CHECK(second - first == doctest::Approx(5000).epsilon(0.02));  // then every 5 ms (200 Hz)
+    firstMin = std::min(firstMin, first);
+    firstMax = std::max(firstMax, first);
+  }
+  CHECK(firstMax - firstMin >= 2500);  // 16 seeds cover at least half the period
+  // Off (the default): every seed's first sample at the same time.
+  double offMin = 1e9, offMax = -1e9;
+  for (uint32_t seed = 1; seed <= 16; ++seed) {
+    Mpu6050Params p;
+    p.seed = seed;
+    Chip c(p);
+    c.rawSetup();
+    double t = 0;
+    while (c.model.samples() == 0 && t < 20000) {
+      c.model.advanceUs(50);
+      t += 50;
+    }
+    offMin = std::min(offMin, t);
+    offMax = std::max(offMax, t);
+  }
+  CHECK(offMax == offMin);
+}
+
 TEST_CASE("internal oscillator is off by internalOscError, PLL is exact") {
   Mpu6050Params p;
   p.internalOscError = 0.02;
