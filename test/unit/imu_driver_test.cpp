@@ -30,6 +30,14 @@ struct SizeBus {
   uint8_t maxRead = 0;
 };
 
+/// The common set-up: a FakeMpu at 0x68 on a fake bus, and the driver on that bus (not begun).
+struct ChipOnBus {
+  FakeI2cBus bus;
+  FakeMpu dev;
+  Mpu6050<FakeI2cBus> imu{bus};
+  ChipOnBus() { bus.attach(0x68, &dev); }
+};
+
 }  // namespace
 
 TEST_CASE("begin writes the configuration; update integrates FIFO samples with the chip period") {
@@ -68,11 +76,7 @@ TEST_CASE("begin writes the configuration; update integrates FIFO samples with t
   CHECK(imu.rateDps() == doctest::Approx(-2.0f).epsilon(1e-4));
 }
 
-TEST_CASE("begin identity checks") {
-  FakeI2cBus bus;
-  FakeMpu dev;
-  bus.attach(0x68, &dev);
-  Mpu6050<FakeI2cBus> imu(bus);
+TEST_CASE_FIXTURE(ChipOnBus, "begin identity checks") {
   dev.regs[0x75] = 0x34;  // the 6-bit ID, not a register value any chip returns
   CHECK(imu.begin(0) == Status::WrongDevice);
   CHECK(imu.lastError() == Status::WrongDevice);
@@ -96,11 +100,7 @@ TEST_CASE("a device that does not keep its configuration fails begin with Verify
   CHECK(!imu.isReady());
 }
 
-TEST_CASE("INT_STATUS overflow bit: read once the count nears 512 (MPU6500-class FIFO), not before") {
-  FakeI2cBus bus;
-  FakeMpu dev;
-  bus.attach(0x68, &dev);
-  Mpu6050<FakeI2cBus> imu(bus);
+TEST_CASE_FIXTURE(ChipOnBus, "INT_STATUS overflow bit: read once the count nears 512 (MPU6500-class FIFO), not before") {
   REQUIRE(imu.begin(0) == Status::Ok);
   CHECK(imu.update(60000) == Status::NoData);
   dev.regs[0x3A] = 0x10;  // a 512-byte FIFO that overflowed holds 512 bytes
@@ -124,11 +124,7 @@ TEST_CASE("INT_STATUS overflow bit: read once the count nears 512 (MPU6500-class
   CHECK(imu.counters().fifoResets == 2);
 }
 
-TEST_CASE("a stale INT_STATUS overflow bit from before begin() is cleared while settling") {
-  FakeI2cBus bus;
-  FakeMpu dev;
-  bus.attach(0x68, &dev);
-  Mpu6050<FakeI2cBus> imu(bus);
+TEST_CASE_FIXTURE(ChipOnBus, "a stale INT_STATUS overflow bit from before begin() is cleared while settling") {
   dev.regs[0x3A] = 0x10;
   REQUIRE(imu.begin(0) == Status::Ok);
   CHECK(imu.update(60000) == Status::NoData);
@@ -138,11 +134,7 @@ TEST_CASE("a stale INT_STATUS overflow bit from before begin() is cleared while 
   CHECK(imu.counters().fifoResets == 0);
 }
 
-TEST_CASE("the configuration check takes a call in which no sample can come, not one that reads samples or a busy one") {
-  FakeI2cBus bus;
-  FakeMpu dev;
-  bus.attach(0x68, &dev);
-  Mpu6050<FakeI2cBus> imu(bus);
+TEST_CASE_FIXTURE(ChipOnBus, "the configuration check takes a call in which no sample can come, not one that reads samples or a busy one") {
   REQUIRE(imu.begin(0) == Status::Ok);
   CHECK(imu.update(10000) == Status::Busy);
   CHECK(imu.update(60000) == Status::NoData);  // running: the first check is due 1 s from here
@@ -192,11 +184,7 @@ TEST_CASE("the configuration check takes a call in which no sample can come, not
   CHECK(checks == 1);
 }
 
-TEST_CASE("a busy loop looks at the FIFO once per sample, right after it comes (SampleClock)") {
-  FakeI2cBus bus;
-  FakeMpu dev;
-  bus.attach(0x68, &dev);
-  Mpu6050<FakeI2cBus> imu(bus);
+TEST_CASE_FIXTURE(ChipOnBus, "a busy loop looks at the FIFO once per sample, right after it comes (SampleClock)") {
   REQUIRE(imu.begin(0) == Status::Ok);
   CHECK(imu.update(10000) == Status::Busy);
   CHECK(imu.update(60000) == Status::NoData);  // running, FIFO empty
